@@ -19,6 +19,7 @@ add_library(mimetic_learning
   src/mocap/asf_kinematics.cpp
   src/mocap/virtual_markers.cpp
   src/imitation/imitation.cpp
+  src/hmm/chain.cpp
   src/hmm/gaussian_hmm.cpp
 )
 add_library(mimetic::learning ALIAS mimetic_learning)

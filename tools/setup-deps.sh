@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
   clang-format clang-tidy
   gnuplot-nox
+  libghmm-dev liblapacke-dev python3-pomegranate python3-numpy
 )
 
 missing=()

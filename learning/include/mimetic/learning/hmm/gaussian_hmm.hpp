@@ -1,12 +1,13 @@
 #pragma once
-// Continuous HMMs with Gaussian emissions (diagonal covariance): the motion primitives of the
-// mimesis model (sec. 4.1, 4.3, 4.5; Rabiner 1989).
+// Continuous HMMs with Gaussian emissions (diagonal or full covariance): the motion primitives of
+// the mimesis model (sec. 4.1, 4.3, 4.5; Rabiner 1989).
 //   - topology as structure: an allowed-transition mask fixed at initialization; every entry of A
 //     outside it is exactly 0 and stays so through EM (EM only rescales allowed entries);
 //   - the forward log-likelihood log P(O|λ) (eq. 5) with scaling, backward pass, posteriors;
 //   - partial observations (Lee & Nakamura 2005): per-element observation mask, missing
-//     dimensions marginalized (diagonal Gaussian: dropped from the log-density sum); a frame with
-//     nothing observed has emission 1 and contributes only its transition;
+//     dimensions marginalized (diagonal: dropped from the log-density sum; full: the observed
+//     sub-vector under the observed sub-covariance); a frame with nothing observed has emission 1
+//     and contributes only its transition;
 //   - Baum-Welch over several (masked) sequences, initialized by uniform segmentation; Viterbi;
 //     recognition as the argmax of log P(O|λ) over a model set.
 // None of these functions is real-time safe: they allocate their work matrices per call.
@@ -27,6 +28,14 @@ enum class Topology {
 
 const char* topologyName(Topology t) noexcept;
 
+/// Emission covariance of every state.
+enum class Covariance {
+  Diagonal,  ///< independent dimensions: `variances` only
+  Full,      ///< `covariances` (symmetric positive definite); `variances` is their diagonal
+};
+
+const char* covarianceName(Covariance c) noexcept;
+
 /// Allowed-transition mask of a topology with `states` states (N x N; (i, j) allows i -> j).
 Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> allowedTransitions(Topology t, int states);
 /// Allowed initial states (N).
@@ -35,10 +44,13 @@ Eigen::Matrix<bool, Eigen::Dynamic, 1> allowedStarts(Topology t, int states);
 /// A trained model: plain data, immutable once trained (pass it by const reference).
 struct GaussianHmm {
   Topology topology = Topology::LeftToRight;
+  Covariance covariance = Covariance::Diagonal;
   Eigen::VectorXd pi;         ///< N, initial state probabilities
   Eigen::MatrixXd A;          ///< N x N, A(i, j) = P(q_{t+1} = j | q_t = i), rows sum to 1
   Eigen::MatrixXd means;      ///< d x N, column j is state j's mean (feature units)
   Eigen::MatrixXd variances;  ///< d x N, diagonal covariances (feature units squared), > 0
+  /// Full only: N matrices d x d (feature units squared); their diagonals equal `variances`.
+  std::vector<Eigen::MatrixXd> covariances;
 
   int states() const noexcept { return static_cast<int>(pi.size()); }
   int dims() const noexcept { return static_cast<int>(means.rows()); }
@@ -46,7 +58,8 @@ struct GaussianHmm {
 
 /// Throws std::invalid_argument naming the problem when sizes disagree, a probability is
 /// negative or non-finite, a row or pi does not sum to 1 (1e-9), a transition or start outside
-/// the topology is non-zero, or a variance is not > 0.
+/// the topology is non-zero, a variance is not > 0, or (full) a covariance is not symmetric
+/// positive definite or its diagonal differs from `variances`.
 void validate(const GaussianHmm& model);
 
 /// One observation sequence. `values` is d x T; `mask` is d x T column-major (element (k, t) at
@@ -103,9 +116,12 @@ ViterbiResult viterbi(const GaussianHmm& model, const Sequence& seq);
 struct TrainOptions {
   int states = 20;
   Topology topology = Topology::Periodic;
+  Covariance covariance = Covariance::Diagonal;
   int maxIterations = 100;      ///< M-steps at most
   double tolerance = 1e-4;      ///< stop when (L_i - L_{i-1}) < tolerance * |L_{i-1}|
-  double varianceFloor = 1e-6;  ///< absolute floor on every variance (feature units squared)
+  /// Absolute floor on every variance (feature units squared). Full covariances get the floor
+  /// added where their diagonal falls below it, which keeps them positive definite.
+  double varianceFloor = 1e-6;
   /// Additional floor per dimension: this fraction of the dimension's variance over all
   /// training data (0 disables it).
   double relativeVarianceFloor = 1e-3;

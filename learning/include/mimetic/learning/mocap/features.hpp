@@ -55,6 +55,17 @@ struct FeatureSequence {
 /// Extracts the features of a recording in set order (applyMapping).
 FeatureSequence extractFeatures(const MarkerSequence& seq, const MarkerSet& set);
 
+/// The inverse of extractFeatures, for generated motion: a marker recording in set order from a
+/// feature trajectory (dims x frames, every element used; 7 + 3 * upper-body markers rows). The
+/// base pose of frame t is `initialBase` times the relative pose of features [0..6] (the
+/// quaternion renormalized); upper-body markers are placed from their base-frame coordinates and
+/// the base markers from `baseModel.points`. Markers of the set that are neither stay invisible.
+/// Throws std::invalid_argument on a row count that does not match the set or a base model that
+/// does not belong to it.
+MarkerSequence markersFromFeatures(const Eigen::MatrixXd& features, const MarkerSet& set,
+                                   const BaseFrameModel& baseModel, const Pose& initialBase,
+                                   double rateHz);
+
 /// Flips q to the hemisphere of `previous` (q and -q are the same rotation).
 Eigen::Vector4d continuousQuaternion(const Eigen::Vector4d& q, const Eigen::Vector4d& previous);
 
