@@ -21,6 +21,9 @@ add_library(mimetic_learning
   src/imitation/imitation.cpp
   src/hmm/chain.cpp
   src/hmm/gaussian_hmm.cpp
+  src/hmm/full_covariance.cpp
+  src/hmm/generation.cpp
+  src/hmm/observations.cpp
 )
 add_library(mimetic::learning ALIAS mimetic_learning)
 target_include_directories(mimetic_learning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -55,6 +55,8 @@ target_link_libraries(test_mocap PRIVATE mimetic::learning)
 mimetic_add_test(test_hmm unit
   learning/test_hmm.cpp
   learning/test_hmm_synthetic.cpp
+  learning/test_hmm_generation.cpp
+  learning/test_hmm_full_covariance.cpp
 )
 target_link_libraries(test_hmm PRIVATE mimetic::learning)
 mimetic_add_test(test_realdata_mocap realdata

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "mimetic/learning/hmm/gaussian_hmm.hpp"
+#include "mimetic/learning/hmm/observations.hpp"
 #include "mimetic/learning/mocap/features.hpp"
 #include "mimetic/learning/mocap/synthetic_human.hpp"
 
@@ -30,33 +31,10 @@ const mocap::MarkerSet& markerSet() {
 }
 
 Sequence features(mocap::Motion motion, unsigned seed) {
-  const mocap::FeatureSequence f = mocap::extractFeatures(
-      mocap::synthesize(mocap::randomSubject(motion, seed), markerSet()), markerSet());
-  const int d = f.dims, t = (f.frames() + kDecimation - 1) / kDecimation;
-  Sequence s;
-  s.values.resize(d, t);
-  s.mask.resize(static_cast<std::size_t>(d) * static_cast<std::size_t>(t));
-  for (int c = 0; c < t; ++c) {
-    s.values.col(c) = f.values.col(c * kDecimation);
-    for (int k = 0; k < d; ++k) {
-      s.mask[static_cast<std::size_t>(c * d + k)] = f.observed(k, c * kDecimation) ? 1 : 0;
-    }
-  }
-  return s;
-}
-
-/// Hides each upper-body marker (3 feature elements) independently in each frame.
-Sequence withoutMarkers(Sequence s, double fraction, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::bernoulli_distribution drop(fraction);
-  const int d = s.dims();
-  for (int c = 0; c < s.frames(); ++c) {
-    for (int marker = 0; 7 + 3 * marker < d; ++marker) {
-      if (!drop(rng)) continue;
-      for (int e = 0; e < 3; ++e) s.mask[static_cast<std::size_t>(c * d + 7 + 3 * marker + e)] = 0;
-    }
-  }
-  return s;
+  return observationsFromFeatures(
+      mocap::extractFeatures(mocap::synthesize(mocap::randomSubject(motion, seed), markerSet()),
+                             markerSet()),
+      kDecimation);
 }
 
 struct Trained {
@@ -100,7 +78,10 @@ double heldOutAccuracy(double missingMarkers) {
     for (int i = 0; i < kHeldOutPerMotion; ++i) {
       const unsigned seed = kFirstHeldOutSeed + static_cast<unsigned>(i);
       Sequence s = features(motions[m], seed);
-      if (missingMarkers > 0.0) s = withoutMarkers(std::move(s), missingMarkers, seed);
+      if (missingMarkers > 0.0) {
+        std::mt19937_64 rng(seed);
+        s = hideMarkers(std::move(s), missingMarkers, rng);
+      }
       const Recognition r = recognize(trained().models, s);
       ++confusion(static_cast<Eigen::Index>(m), r.best);
       correct += r.best == static_cast<int>(m) ? 1 : 0;

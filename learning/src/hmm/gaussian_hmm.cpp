@@ -1,5 +1,6 @@
 #include "mimetic/learning/hmm/gaussian_hmm.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -8,6 +9,7 @@
 #include <string>
 
 #include "chain.hpp"
+#include "full_covariance.hpp"
 
 namespace mimetic::hmm {
 namespace {
@@ -121,10 +123,16 @@ void validate(const GaussianHmm& model) {
   require(model.means.allFinite(), "a mean is not finite");
   require(model.variances.allFinite() && (model.variances.array() > 0.0).all(),
           "a variance is not > 0");
+  if (model.covariance == Covariance::Full) {
+    full::validateCovariances(model);
+  } else {
+    require(model.covariances.empty(), "a diagonal model carries full covariances");
+  }
 }
 
 Eigen::MatrixXd emissionLogDensities(const GaussianHmm& model, const Sequence& seq) {
   checkSequence(model, seq);
+  if (model.covariance == Covariance::Full) return full::emissionLogDensities(model, seq);
   // log b_j(o_t) = -1/2 sum_k w_kt [log(2 pi var_kj) + (x_kt - mu_kj)^2 / var_kj], expanded into
   // three matrix products over the observed elements (w = 1 observed, 0 missing: missing
   // dimensions drop out, i.e. are marginalized). Values and means are centred on the mean of the
@@ -275,6 +283,16 @@ Eigen::MatrixXd normalizeRows(const Eigen::MatrixXd& counts, const BoolMatrix& a
   return a;
 }
 
+/// Full covariances from the second moments; `model.variances` (the diagonal M-step) is the
+/// fallback for a state without fully observed frames and is then replaced by the diagonals.
+void setFullCovariances(const full::SecondMoments& moments, const GlobalStats& g,
+                        GaussianHmm& model) {
+  model.covariances = full::covarianceMStep(moments, g.floor, model.variances);
+  for (std::size_t j = 0; j < model.covariances.size(); ++j) {  // pi may not be set yet
+    model.variances.col(static_cast<Index>(j)) = model.covariances[j].diagonal();
+  }
+}
+
 }  // namespace
 
 GaussianHmm initializeUniform(const std::vector<Sequence>& sequences, const TrainOptions& o) {
@@ -286,6 +304,8 @@ GaussianHmm initializeUniform(const std::vector<Sequence>& sequences, const Trai
 
   EmissionStats st;
   st.reset(d, n);
+  full::SecondMoments moments;
+  if (o.covariance == Covariance::Full) moments.reset(d, n);
   Eigen::MatrixXd transitions = Eigen::MatrixXd::Zero(n, n);
   Eigen::VectorXd first = Eigen::VectorXd::Zero(n);
   for (const Sequence& q : sequences) {
@@ -301,12 +321,15 @@ GaussianHmm initializeUniform(const std::vector<Sequence>& sequences, const Trai
     }
     first(0) += 1.0;
     st.add(q, g.centre, hard);
+    if (o.covariance == Covariance::Full) moments.add(q, g.centre, hard);
   }
   GaussianHmm m;
   m.topology = o.topology;
+  m.covariance = o.covariance;
   const Eigen::MatrixXd globalMeans = g.centre.replicate(1, n);
   const Eigen::MatrixXd globalVars = g.variance.replicate(1, n);
   emissionMStep(st, g, globalMeans, globalVars, m.means, m.variances);
+  if (o.covariance == Covariance::Full) setFullCovariances(moments, g, m);
   // With fewer frames than states a segment step can skip a state; counts only on allowed
   // entries.
   transitions = transitions.cwiseProduct(allowed.cast<double>());
@@ -334,9 +357,12 @@ GaussianHmm baumWelch(const GaussianHmm& initial, const std::vector<Sequence>& s
   rep = TrainReport{};
   GaussianHmm model = initial;
   EmissionStats st;
+  full::SecondMoments moments;
+  const bool fullCov = initial.covariance == Covariance::Full;
   for (int iter = 0;; ++iter) {
     // E-step on λ_iter.
     st.reset(d, n);
+    if (fullCov) moments.reset(d, n);
     Eigen::MatrixXd xi = Eigen::MatrixXd::Zero(n, n);
     Eigen::VectorXd first = Eigen::VectorXd::Zero(n);
     double total = 0.0;
@@ -347,6 +373,7 @@ GaussianHmm baumWelch(const GaussianHmm& initial, const std::vector<Sequence>& s
       xi += p.xiSum;
       first += p.gamma.col(0);
       st.add(q, g.centre, p.gamma);
+      if (fullCov) moments.add(q, g.centre, p.gamma);
     }
     rep.logLikelihood.push_back(total);
     if (iter > 0) {
@@ -360,10 +387,12 @@ GaussianHmm baumWelch(const GaussianHmm& initial, const std::vector<Sequence>& s
     // M-step: λ_{iter+1}. Entries outside the topology get no count and stay exactly 0.
     GaussianHmm next;
     next.topology = model.topology;
+    next.covariance = model.covariance;
     next.A = normalizeRows(xi, allowed, model.A);
     Eigen::VectorXd pi = first.cwiseProduct(starts.cast<double>());
     next.pi = pi.sum() > 0.0 ? Eigen::VectorXd(pi / pi.sum()) : model.pi;
     emissionMStep(st, g, model.means, model.variances, next.means, next.variances);
+    if (fullCov) setFullCovariances(moments, g, next);
     model = std::move(next);
     rep.iterations = iter + 1;
   }
@@ -397,13 +426,22 @@ Sample sample(const GaussianHmm& model, int frames, std::mt19937_64& rng) {
     std::discrete_distribution<int> dist(p.data(), p.data() + n);
     return dist(rng);
   };
+  std::vector<Eigen::MatrixXd> factors;  // full: x = mu + L z with S = L L^T
+  for (const Eigen::MatrixXd& cov : model.covariances) {
+    factors.emplace_back(Eigen::LLT<Eigen::MatrixXd>(cov).matrixL());
+  }
+  Eigen::VectorXd z(d);
   int state = 0;
   for (int c = 0; c < frames; ++c) {
     state = c == 0 ? draw(model.pi) : draw(model.A.row(state).transpose());
     s.states[static_cast<std::size_t>(c)] = state;
-    for (Index k = 0; k < d; ++k) {
-      s.sequence.values(k, c) =
-          model.means(k, state) + std::sqrt(model.variances(k, state)) * normal(rng);
+    for (Index k = 0; k < d; ++k) z(k) = normal(rng);
+    if (model.covariance == Covariance::Full) {
+      s.sequence.values.col(c) =
+          model.means.col(state) + factors[static_cast<std::size_t>(state)] * z;
+    } else {
+      s.sequence.values.col(c) =
+          model.means.col(state) + model.variances.col(state).cwiseSqrt().cwiseProduct(z);
     }
   }
   return s;

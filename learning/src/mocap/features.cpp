@@ -1,6 +1,9 @@
 #include "mimetic/learning/mocap/features.hpp"
 
+#include <Eigen/Geometry>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace mimetic::mocap {
 
@@ -119,6 +122,53 @@ FeatureSequence extractFeatures(const MarkerSequence& seq, const MarkerSet& set)
       const auto row = kBaseFeatureDims + 3 * static_cast<Eigen::Index>(u);
       col.segment<3>(row) = toBase * seq.position(f, k);
       std::fill(mask + row, mask + row + 3, std::uint8_t{1});
+    }
+  }
+  return out;
+}
+
+MarkerSequence markersFromFeatures(const Eigen::MatrixXd& features, const MarkerSet& set,
+                                   const BaseFrameModel& baseModel, const Pose& initialBase,
+                                   double rateHz) {
+  const auto dims = static_cast<Eigen::Index>(kBaseFeatureDims + 3 * set.upperBody.size());
+  if (features.rows() != dims) {
+    throw std::invalid_argument("features have " + std::to_string(features.rows()) +
+                                " rows, marker set '" + set.name + "' needs " +
+                                std::to_string(dims));
+  }
+  const int markers = static_cast<int>(set.markers.size());
+  if (baseModel.points.size() != baseModel.markers.size()) {
+    throw std::invalid_argument("base model has " + std::to_string(baseModel.markers.size()) +
+                                " markers but " + std::to_string(baseModel.points.size()) +
+                                " points");
+  }
+  for (int k : baseModel.markers) {
+    if (k < 0 || k >= markers) {
+      throw std::invalid_argument("base model marker index " + std::to_string(k) +
+                                  " is not in marker set '" + set.name + "'");
+    }
+  }
+  MarkerSequence out;
+  out.format = SourceFormat::Synthetic;
+  out.sourceFile = "generated";
+  out.rateHz = rateHz;
+  for (const MarkerSetEntry& e : set.markers) out.labels.push_back(e.id);
+  const int frames = static_cast<int>(features.cols());
+  out.resize(frames, markers);
+  out.declaredFrames = frames;
+  for (int f = 0; f < frames; ++f) {
+    const auto col = features.col(f);
+    const Eigen::Vector4d q = col.segment<4>(3);  // (w, x, y, z)
+    Pose relative;
+    relative.R = Eigen::Quaterniond(q(0), q(1), q(2), q(3)).normalized().toRotationMatrix();
+    relative.p = col.head<3>();
+    const Pose base = initialBase * relative;  // footnote 11, inverted
+    for (std::size_t u = 0; u < set.upperBody.size(); ++u) {
+      const auto row = kBaseFeatureDims + 3 * static_cast<Eigen::Index>(u);
+      out.set(f, set.upperBody[u], base * Eigen::Vector3d(col.segment<3>(row)));
+    }
+    for (std::size_t i = 0; i < baseModel.markers.size(); ++i) {
+      out.set(f, baseModel.markers[i], base * baseModel.points[i]);
     }
   }
   return out;
