@@ -24,6 +24,7 @@ add_library(mimetic_learning
   src/hmm/full_covariance.cpp
   src/hmm/generation.cpp
   src/hmm/observations.cpp
+  src/hmm/online_recognizer.cpp
 )
 add_library(mimetic::learning ALIAS mimetic_learning)
 target_include_directories(mimetic_learning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

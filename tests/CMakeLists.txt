@@ -57,6 +57,7 @@ mimetic_add_test(test_hmm unit
   learning/test_hmm_synthetic.cpp
   learning/test_hmm_generation.cpp
   learning/test_hmm_full_covariance.cpp
+  learning/test_online_recognizer.cpp
 )
 target_link_libraries(test_hmm PRIVATE mimetic::learning)
 mimetic_add_test(test_realdata_mocap realdata
@@ -79,6 +80,10 @@ mimetic_add_test(test_realdata_imitation realdata
   learning/test_realdata_imitation.cpp
 )
 target_link_libraries(test_realdata_imitation PRIVATE mimetic::learning)
+mimetic_add_test(test_realdata_hmm realdata
+  learning/test_realdata_hmm.cpp
+)
+target_link_libraries(test_realdata_hmm PRIVATE mimetic::learning)
 mimetic_add_test(test_realdata_robots realdata
   control/test_realdata_jvrc1.cpp
 )

@@ -9,3 +9,5 @@ target_link_libraries(bench_control PRIVATE mimetic_test_support benchmark::benc
 add_executable(bench_mocap bench_mocap.cpp)
 target_link_libraries(bench_mocap PRIVATE mimetic_test_support mimetic::learning mimetic::hal
   benchmark::benchmark_main mimetic_warnings)
+add_executable(bench_hmm bench_hmm.cpp)
+target_link_libraries(bench_hmm PRIVATE mimetic::learning benchmark::benchmark_main mimetic_warnings)

@@ -32,17 +32,30 @@ void checkSequence(const GaussianHmm& model, const Sequence& seq) {
               std::to_string(seq.values.size()) + " (d x T) or none");
 }
 
-/// Observed values with missing elements set to 0 (X0) and the 0/1 weights (W), both d x T.
-void maskedValues(const Sequence& seq, Eigen::MatrixXd& x0, Eigen::MatrixXd& w) {
+/// Centred observed values, (x - centre) with missing elements set to 0 (x0), and the 0/1
+/// weights (w), both d x T. Missing elements (maybe NaN) are never read.
+void centredMaskedValues(const Sequence& seq, const Eigen::VectorXd& centre, Eigen::MatrixXd& x0,
+                         Eigen::MatrixXd& w) {
   if (seq.mask.empty()) {
-    x0 = seq.values;
+    x0 = seq.values.colwise() - centre;
     w.setOnes(seq.values.rows(), seq.values.cols());
     return;
   }
   const Eigen::Map<const Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic>> m(
       seq.mask.data(), seq.values.rows(), seq.values.cols());
   w = (m.array() != 0).cast<double>().matrix();
-  x0 = (m.array() != 0).select(seq.values, 0.0);  // missing elements (maybe NaN) never read
+  x0 = (m.array() != 0).select(seq.values.colwise() - centre, 0.0);
+}
+
+/// d x T work matrices reused by every call on this thread. A 67-D, 200-frame temporary is
+/// about 100 KB: allocated per call, the allocator handed it back to the kernel and faulted it in
+/// again each time (measured: half the time of a forward pass).
+struct Scratch {
+  Eigen::MatrixXd x0, w, x2;
+};
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
 }
 
 }  // namespace
@@ -140,17 +153,16 @@ Eigen::MatrixXd emissionLogDensities(const GaussianHmm& model, const Sequence& s
   const Eigen::VectorXd centre = model.means.rowwise().mean();
   const Eigen::ArrayXXd invVar = model.variances.array().inverse();
   const Eigen::ArrayXXd mu = model.means.array().colwise() - centre.array();
-  Eigen::MatrixXd x0, w;
-  maskedValues(seq, x0, w);
-  x0 = (x0.colwise() - centre).cwiseProduct(w);
+  Scratch& s = scratch();
+  centredMaskedValues(seq, centre, s.x0, s.w);
+  s.x2 = s.x0.cwiseAbs2();
   const Eigen::MatrixXd constant =
       (mu.square() * invVar + model.variances.array().log() + kLog2Pi).matrix();
   const Eigen::MatrixXd linear = -2.0 * (mu * invVar).matrix();
-  const Eigen::MatrixXd x2 = x0.cwiseAbs2();
   Eigen::MatrixXd out(model.states(), seq.frames());
-  out.noalias() = constant.transpose() * w;
-  out.noalias() += invVar.matrix().transpose() * x2;
-  out.noalias() += linear.transpose() * x0;
+  out.noalias() = constant.transpose() * s.w;
+  out.noalias() += invVar.matrix().transpose() * s.x2;
+  out.noalias() += linear.transpose() * s.x0;
   out *= -0.5;
   return out;
 }
@@ -203,12 +215,12 @@ struct EmissionStats {
     s2.setZero(d, n);
   }
   void add(const Sequence& seq, const Eigen::VectorXd& centre, const Eigen::MatrixXd& gamma) {
-    Eigen::MatrixXd x0, w;
-    maskedValues(seq, x0, w);
-    x0 = (x0.colwise() - centre).cwiseProduct(w);  // missing elements stay exactly 0
-    s0.noalias() += w * gamma.transpose();
-    s1.noalias() += x0 * gamma.transpose();
-    s2.noalias() += x0.cwiseAbs2() * gamma.transpose();
+    Scratch& s = scratch();
+    centredMaskedValues(seq, centre, s.x0, s.w);  // missing elements are exactly 0
+    s.x2 = s.x0.cwiseAbs2();
+    s0.noalias() += s.w * gamma.transpose();
+    s1.noalias() += s.x0 * gamma.transpose();
+    s2.noalias() += s.x2 * gamma.transpose();
   }
 };
 
@@ -219,11 +231,12 @@ struct GlobalStats {
 GlobalStats globalStats(const std::vector<Sequence>& sequences, const TrainOptions& o) {
   const Index d = sequences.front().dims();
   Eigen::VectorXd count = Eigen::VectorXd::Zero(d), sum = Eigen::VectorXd::Zero(d);
+  Scratch& s = scratch();
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(d);
   for (const Sequence& q : sequences) {
-    Eigen::MatrixXd x0, w;
-    maskedValues(q, x0, w);
-    count += w.rowwise().sum();
-    sum += x0.rowwise().sum();
+    centredMaskedValues(q, zero, s.x0, s.w);
+    count += s.w.rowwise().sum();
+    sum += s.x0.rowwise().sum();
   }
   for (Index k = 0; k < d; ++k) {
     require(count(k) > 0.0, "dimension " + std::to_string(k) + " is never observed");
@@ -232,9 +245,8 @@ GlobalStats globalStats(const std::vector<Sequence>& sequences, const TrainOptio
   g.centre = sum.cwiseQuotient(count);
   Eigen::VectorXd sq = Eigen::VectorXd::Zero(d);
   for (const Sequence& q : sequences) {
-    Eigen::MatrixXd x0, w;
-    maskedValues(q, x0, w);
-    sq += (x0.colwise() - g.centre).cwiseProduct(w).cwiseAbs2().rowwise().sum();
+    centredMaskedValues(q, g.centre, s.x0, s.w);
+    sq += s.x0.cwiseAbs2().rowwise().sum();
   }
   g.variance = sq.cwiseQuotient(count);
   g.floor = (g.variance * o.relativeVarianceFloor).cwiseMax(o.varianceFloor);
