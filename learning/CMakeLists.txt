@@ -25,6 +25,7 @@ add_library(mimetic_learning
   src/hmm/generation.cpp
   src/hmm/observations.cpp
   src/hmm/online_recognizer.cpp
+  src/hmm/extension.cpp
 )
 add_library(mimetic::learning ALIAS mimetic_learning)
 target_include_directories(mimetic_learning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -58,6 +58,7 @@ mimetic_add_test(test_hmm unit
   learning/test_hmm_generation.cpp
   learning/test_hmm_full_covariance.cpp
   learning/test_online_recognizer.cpp
+  learning/test_hmm_extension.cpp
 )
 target_link_libraries(test_hmm PRIVATE mimetic::learning)
 mimetic_add_test(test_realdata_mocap realdata
