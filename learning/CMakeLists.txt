@@ -22,6 +22,7 @@ add_library(mimetic_learning
   src/hmm/chain.cpp
   src/hmm/gaussian_hmm.cpp
   src/hmm/full_covariance.cpp
+  src/hmm/discrete_hmm.cpp
   src/hmm/generation.cpp
   src/hmm/observations.cpp
   src/hmm/online_recognizer.cpp

@@ -59,6 +59,7 @@ mimetic_add_test(test_hmm unit
   learning/test_hmm_full_covariance.cpp
   learning/test_online_recognizer.cpp
   learning/test_hmm_extension.cpp
+  learning/test_discrete_hmm.cpp
 )
 target_link_libraries(test_hmm PRIVATE mimetic::learning)
 mimetic_add_test(test_realdata_mocap realdata
@@ -125,4 +126,13 @@ set_tests_properties(cli.imitate_bad_robot PROPERTIES LABELS unit WILL_FAIL TRUE
 
 if(MIMETIC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+# Oracle tests against GHMM and pomegranate (tests/oracle); skipped without GHMM and LAPACKE.
+find_library(MIMETIC_GHMM_LIBRARY ghmm)
+find_path(MIMETIC_GHMM_INCLUDE_DIR ghmm/ghmm.h)
+find_library(MIMETIC_LAPACKE_LIBRARY lapacke)
+if(MIMETIC_GHMM_LIBRARY AND MIMETIC_GHMM_INCLUDE_DIR AND MIMETIC_LAPACKE_LIBRARY)
+  add_subdirectory(oracle)
+else()
+  message(STATUS "GHMM or LAPACKE not found: skipping the HMM oracle tests (tests/oracle)")
 endif()
