@@ -23,6 +23,8 @@ add_library(mimetic_learning
   src/hmm/gaussian_hmm.cpp
   src/hmm/full_covariance.cpp
   src/hmm/discrete_hmm.cpp
+  src/hmm/model_file.cpp
+  src/io/atomic_file.cpp
   src/hmm/generation.cpp
   src/hmm/observations.cpp
   src/hmm/online_recognizer.cpp

@@ -60,6 +60,7 @@ mimetic_add_test(test_hmm unit
   learning/test_online_recognizer.cpp
   learning/test_hmm_extension.cpp
   learning/test_discrete_hmm.cpp
+  learning/test_model_file.cpp
 )
 target_link_libraries(test_hmm PRIVATE mimetic::learning)
 mimetic_add_test(test_realdata_mocap realdata
@@ -74,6 +75,7 @@ mimetic_add_test(test_hal unit
 target_link_libraries(test_hal PRIVATE mimetic::hal)
 mimetic_add_test(test_tools unit
   tools/test_mocap_cli.cpp
+  tools/test_hmm_cli.cpp
 )
 target_link_libraries(test_tools PRIVATE mimetic::hal mimetic::learning)
 target_compile_definitions(test_tools PRIVATE MIMETIC_TOOL="$<TARGET_FILE:mimetic>")

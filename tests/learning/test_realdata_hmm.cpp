@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "mimetic/learning/hmm/gaussian_hmm.hpp"
+#include "mimetic/learning/hmm/observations.hpp"
 #include "mimetic/learning/mocap/c3d.hpp"
 #include "mimetic/learning/mocap/features.hpp"
 #include "mimetic/learning/mocap/marker_set.hpp"
@@ -153,10 +154,7 @@ mocap::FeatureSequence segmentFeatures(const Segment& s) {
 }
 
 hmm::Sequence toSequence(const mocap::FeatureSequence& f) {
-  hmm::Sequence s;
-  s.values = f.values;
-  s.mask = f.mask;
-  return s;
+  return hmm::observationsFromFeatures(f);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -289,21 +287,9 @@ hmm::TrainOptions trainOptions() {
   return o;
 }
 
-/// Hides each upper-body marker (3 feature elements) independently in each frame.
 hmm::Sequence withoutMarkers(hmm::Sequence s, double fraction, unsigned seed) {
   std::mt19937_64 rng(seed);
-  std::bernoulli_distribution drop(fraction);
-  const int d = s.dims();
-  if (s.mask.empty()) s.mask.assign(static_cast<std::size_t>(d * s.frames()), 1);
-  for (int t = 0; t < s.frames(); ++t) {
-    for (int marker = 0; mocap::kBaseFeatureDims + 3 * marker < d; ++marker) {
-      if (!drop(rng)) continue;
-      for (int e = 0; e < 3; ++e) {
-        s.mask[static_cast<std::size_t>(t * d + mocap::kBaseFeatureDims + 3 * marker + e)] = 0;
-      }
-    }
-  }
-  return s;
+  return hmm::hideMarkers(std::move(s), fraction, rng);
 }
 
 /// `missingMarkers`: the fraction of upper-body markers hidden in each held-out frame (the

@@ -3,7 +3,10 @@ add_executable(mimetic
   model_command.cpp
   mocap_command.cpp
   imitate_command.cpp
-  atomic_file.cpp
+  train_command.cpp
+  recognize_command.cpp
+  generate_command.cpp
+  clip_features.cpp
   plot.cpp
 )
 target_link_libraries(mimetic PRIVATE mimetic::model_loader mimetic::control mimetic::learning mimetic::hal CLI11::CLI11

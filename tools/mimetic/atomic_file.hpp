@@ -1,11 +1,10 @@
 #pragma once
-// Files the tools write are written atomically: a crash mid-write never leaves a half file
-// where a good one was (temp file in the same folder, flushed, then renamed over).
-#include <string>
+// The tools write their files atomically with the project's helper (it moved to
+// mimetic::learning so the model files and the tools share one implementation).
+#include "mimetic/learning/io/atomic_file.hpp"
 
 namespace mimetic::cli {
 
-/// Throws std::runtime_error naming the path if the file cannot be written.
-void writeFileAtomically(const std::string& path, const std::string& content);
+using mimetic::writeFileAtomically;
 
 }  // namespace mimetic::cli

@@ -5,6 +5,9 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "generate_command.hpp"
+#include "recognize_command.hpp"
+#include "train_command.hpp"
 
 int main(int argc, char** argv) {
   try {
@@ -13,6 +16,9 @@ int main(int argc, char** argv) {
     mimetic::cli::addModelCommand(app);
     mimetic::cli::addMocapCommand(app);
     mimetic::cli::addImitateCommand(app);
+    mimetic::cli::addTrainCommand(app);
+    mimetic::cli::addRecognizeCommand(app);
+    mimetic::cli::addGenerateCommand(app);
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -196,6 +196,7 @@ ImitationResult imitate(const RobotModel& robot, const mocap::MarkerSequence& se
       request.baseHeightRate = (s.base.R * s.xi.head<3>()).z();
       const BalanceStatus bs = balancer.update(q, s.qdot, request, options.dt);
       if (bs == BalanceStatus::RequestClamped) ++out.balanceClampedTicks;
+      if (bs == BalanceStatus::BaseMotionDropped) ++out.balanceBaseDroppedTicks;
       if (bs == BalanceStatus::LegLimit || bs == BalanceStatus::LegSingular)
         ++out.balanceRefusedTicks;
       robotBase = balancer.base();

@@ -51,8 +51,9 @@ struct ImitationResult {
   int ticks = 0;
   int velocityLimitedTicks = 0;
   int noMarkerTicks = 0;
-  int balanceClampedTicks = 0;  ///< base height/rotation beyond the legs' range
-  int balanceRefusedTicks = 0;  ///< leg limit or singularity: the legs kept their stance
+  int balanceClampedTicks = 0;      ///< base height/rotation beyond the legs' range
+  int balanceBaseDroppedTicks = 0;  ///< base motion held at a leg limit, COG still compensated
+  int balanceRefusedTicks = 0;      ///< leg limit or singularity: the legs kept their stance
 };
 
 /// Calibrates the person-to-robot map at `frame` of `seq` (marker-set order): base frames from

@@ -1,4 +1,4 @@
-#include "atomic_file.hpp"
+#include "mimetic/learning/io/atomic_file.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -8,7 +8,7 @@
 #include <cstring>
 #include <stdexcept>
 
-namespace mimetic::cli {
+namespace mimetic {
 
 void writeFileAtomically(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
@@ -32,4 +32,4 @@ void writeFileAtomically(const std::string& path, const std::string& content) {
   }
 }
 
-}  // namespace mimetic::cli
+}  // namespace mimetic
