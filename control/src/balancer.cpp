@@ -14,6 +14,8 @@ const char* toString(BalanceStatus s) noexcept {
       return "base height or rotation clamped to the legs' range";
     case BalanceStatus::LegSingular:
       return "leg Jacobian singular";
+    case BalanceStatus::BaseMotionDropped:
+      return "base rotation/height held at a leg joint limit; COG compensated";
     case BalanceStatus::LegLimit:
       return "step refused: a leg joint limit or a lifted sole";
   }
@@ -81,11 +83,11 @@ void Balancer::reset(const Eigen::VectorXd& q, const Pose& base) noexcept {
   stance_ = base_.R;
 }
 
-bool Balancer::legsWithinLimits(const Eigen::VectorXd& q) const noexcept {
+bool Balancer::legsWithinLimits(const Eigen::VectorXd& q, double margin) const noexcept {
   for (const Leg& leg : model_.legs) {
     for (int c : leg.coordinates) {
       const Coordinate& co = model_.coordinates[static_cast<std::size_t>(c)];
-      if (q[c] < co.lower || q[c] > co.upper) return false;
+      if (q[c] < co.lower + margin || q[c] > co.upper - margin) return false;
     }
   }
   return true;
@@ -178,15 +180,20 @@ BalanceStatus Balancer::update(Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
   auto angular = V.segment<3>(3);
   if (angular.norm() > params_.maxBaseAngularSpeed)
     angular *= params_.maxBaseAngularSpeed / angular.norm();
-  const Eigen::Vector2d cogRate = params_.cogGain * (cogTarget_.head<2>() - kin_.com.head<2>()) -
-                                  upperRate.head<2>() - A.topRightCorner<2, 4>() * V.tail<4>();
-  V.head<2>() = A.topLeftCorner<2, 2>().partialPivLu().solve(cogRate);
-  auto horizontal = V.head<2>();
-  if (horizontal.norm() > params_.maxBaseSpeed)
-    horizontal *= params_.maxBaseSpeed / horizontal.norm();
+  const Eigen::Vector2d cogRate =
+      params_.cogGain * (cogTarget_.head<2>() - kin_.com.head<2>()) - upperRate.head<2>();
+  const Eigen::PartialPivLU<Eigen::Matrix2d> horizontalLu(A.topLeftCorner<2, 2>());
+  auto solveHorizontal = [&](Vector6d& twist) {
+    twist.head<2>() = horizontalLu.solve(cogRate - A.topRightCorner<2, 4>() * twist.tail<4>());
+    auto horizontal = twist.head<2>();
+    if (horizontal.norm() > params_.maxBaseSpeed)
+      horizontal *= params_.maxBaseSpeed / horizontal.norm();
+  };
 
-  // Integrate the base and the legs, then pin the soles exactly; a step that cannot keep the
-  // soles or leaves a leg joint's range is refused (the robot keeps its last stance).
+  // Integrate the base and the legs, then pin the soles exactly. A step that cannot keep the
+  // soles or leaves a leg joint's range is retried with the COG alone (base orientation and
+  // height held): balance comes before realizing the upper body's base motion. If that fails
+  // too the step is refused and the robot keeps its last stance.
   const Pose previousBase = base_;
   for (int s = 0; s < 2; ++s) {
     const Leg& leg = model_.legs[static_cast<std::size_t>(s)];
@@ -194,15 +201,7 @@ BalanceStatus Balancer::update(Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
       previousLegs_[static_cast<std::size_t>(s)][k] =
           q[leg.coordinates[static_cast<std::size_t>(k)]];
   }
-  for (int s = 0; s < 2; ++s) {
-    const Leg& leg = model_.legs[static_cast<std::size_t>(s)];
-    const Vector6d legRate = legFromBase[static_cast<std::size_t>(s)] * V;
-    for (int k = 0; k < 6; ++k) q[leg.coordinates[static_cast<std::size_t>(k)]] += dt * legRate[k];
-  }
-  base_.p += dt * V.head<3>();
-  base_.R = orthonormalize(expSO3(dt * V.tail<3>()) * base_.R);
-  const double soleError = solveLegsOnSoles(q);
-  if (soleError > 1e-9 || !legsWithinLimits(q)) {
+  auto restore = [&] {
     base_ = previousBase;
     for (int s = 0; s < 2; ++s) {
       const Leg& leg = model_.legs[static_cast<std::size_t>(s)];
@@ -210,7 +209,35 @@ BalanceStatus Balancer::update(Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
         q[leg.coordinates[static_cast<std::size_t>(k)]] =
             previousLegs_[static_cast<std::size_t>(s)][k];
     }
-    status = BalanceStatus::LegLimit;
+  };
+  auto tryStep = [&](const Vector6d& twist, double margin) {
+    for (int s = 0; s < 2; ++s) {
+      const Leg& leg = model_.legs[static_cast<std::size_t>(s)];
+      const Vector6d legRate = legFromBase[static_cast<std::size_t>(s)] * twist;
+      for (int k = 0; k < 6; ++k)
+        q[leg.coordinates[static_cast<std::size_t>(k)]] += dt * legRate[k];
+    }
+    base_.p += dt * twist.head<3>();
+    base_.R = orthonormalize(expSO3(dt * twist.tail<3>()) * base_.R);
+    if (solveLegsOnSoles(q) <= 1e-9 && legsWithinLimits(q, margin)) return true;
+    restore();
+    return false;
+  };
+  solveHorizontal(V);
+  // The full step keeps a margin from the leg limits so that balance always has range left.
+  if (!tryStep(V, params_.legLimitMargin)) {
+    // Fallbacks, in order: the COG alone with the base orientation and height held; then the
+    // COG while the base turns back towards its stance, which frees the leg joint (typically a
+    // hip yaw or roll) that the base rotation drove to its limit.
+    Vector6d cogOnly = Vector6d::Zero();
+    solveHorizontal(cogOnly);
+    Vector6d unwind = Vector6d::Zero();
+    unwind.tail<3>() = params_.orientationGain * logSO3(stance_ * base_.R.transpose());
+    if (unwind.tail<3>().norm() > params_.maxBaseAngularSpeed)
+      unwind.tail<3>() *= params_.maxBaseAngularSpeed / unwind.tail<3>().norm();
+    solveHorizontal(unwind);
+    status = tryStep(cogOnly, 0.0) || tryStep(unwind, 0.0) ? BalanceStatus::BaseMotionDropped
+                                                           : BalanceStatus::LegLimit;
   }
   forwardKinematics(model_, kin_, base_, q);
   computeCenterOfMass(model_, kin_, false);

@@ -134,6 +134,44 @@ TEST(Balancer, ClampsABaseRotationTheFeetCannotFollow) {
   }
 }
 
+// A hip whose yaw range is narrower than the base rotation the upper body asks for (JVRC-1's
+// hips on a punching person): the base stops short of the limit, the COG keeps being
+// compensated while the arms swing, no step is refused and no leg joint leaves its range.
+TEST(Balancer, HoldsTheBaseMotionAtALegLimitAndKeepsBalancing) {
+  RobotModel m = robot();
+  const int hipYaw = m.coordinateIndex("r_hip_y");
+  Coordinate& yaw = m.coordinates[static_cast<std::size_t>(hipYaw)];
+  yaw.lower = m.home[hipYaw] - 0.15;
+  yaw.upper = m.home[hipYaw] + 0.15;
+  Stand s = standAtHome(m);
+  Balancer b(m, {});
+  b.reset(s.q, s.base);
+  const int rs = m.coordinateIndex("r_shoulder_p");
+  int held = 0;
+  double worstCog = 0.0;
+  for (int tick = 0; tick < 1500; ++tick) {
+    const double t = tick * kDt;
+    s.qdot.setZero();
+    s.qdot[rs] = -1.6 * std::sin(2.0 * t);
+    s.q[rs] += kDt * s.qdot[rs];
+    BalanceRequest r;
+    const double turn = 0.35 * std::sin(1.5 * t);  // within maxBaseRotation, beyond the hip
+    r.baseOrientation = Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    r.baseAngularVelocity = Eigen::Vector3d(0, 0, 0.525 * std::cos(1.5 * t));
+    r.baseHeight = b.standingHeight();
+    const BalanceStatus status = b.update(s.q, s.qdot, r, kDt);
+    ASSERT_NE(status, BalanceStatus::LegLimit) << tick;
+    held += status == BalanceStatus::BaseMotionDropped ? 1 : 0;
+    ASSERT_GE(s.q[hipYaw], yaw.lower) << tick;
+    ASSERT_LE(s.q[hipYaw], yaw.upper) << tick;
+    if (tick > 100)
+      worstCog = std::max(worstCog, (b.cog().head<2>() - b.cogTarget().head<2>()).norm());
+  }
+  EXPECT_GT(held, 0);  // the limit was reached, so the fallback was exercised
+  EXPECT_LT(worstCog, 0.01);
+  std::printf("base motion held on %d of 1500 ticks; COG within %.2f mm\n", held, 1e3 * worstCog);
+}
+
 TEST(Balancer, UpdateAllocatesNothing) {
   const RobotModel& m = robot();
   Stand s = standAtHome(m);

@@ -1,9 +1,9 @@
 // Real people imitated by the default robot and JVRC-1 (sec. 3, sec. 6.1): the HDM05 wave/clap
 // take and the CMU 02_05 punches, mapped to the marker set, with and without 10 % of the markers
 // dropped: no NaN, joint limits kept, soles fixed to 1e-6 m, COG over its target within 1 cm
-// (the default robot stays within 0.5 mm). JVRC-1's hips allow only 20 deg of adduction and
-// 30 deg of inward yaw, so on the punches some base motions are refused (the legs keep their
-// stance) and its COG may be off by up to 2.5 cm there: its bound says so.
+// (measured: below 0.5 mm on the default robot, 1 mm on JVRC-1). JVRC-1's hips allow only 20 deg
+// of adduction and 30 deg of inward yaw, so on the punches the base rotation the person makes is
+// held short of those limits and the legs only compensate the COG.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -72,8 +72,10 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"hdm05_bd_05-01_01_wave_clap.c3d", "default.yaml", 0.1, 49.0, 0.01},
                       Case{"cmu_02_05_punch_strike.c3d", "default.yaml", 0.0, 15.5, 0.01},
                       Case{"cmu_02_05_punch_strike.c3d", "default.yaml", 0.1, 15.5, 0.01},
+                      Case{"hdm05_bd_05-01_01_wave_clap.c3d", "jvrc1.yaml", 0.0, 49.0, 0.01},
                       Case{"hdm05_bd_05-01_01_wave_clap.c3d", "jvrc1.yaml", 0.1, 49.0, 0.01},
-                      Case{"cmu_02_05_punch_strike.c3d", "jvrc1.yaml", 0.1, 15.5, 0.03}));
+                      Case{"cmu_02_05_punch_strike.c3d", "jvrc1.yaml", 0.0, 15.5, 0.01},
+                      Case{"cmu_02_05_punch_strike.c3d", "jvrc1.yaml", 0.1, 15.5, 0.01}));
 
 }  // namespace
 }  // namespace mimetic

@@ -117,8 +117,10 @@ void run(const ImitateArgs& a) {
   summary += line;
   std::snprintf(
       line, sizeof line,
-      "ticks velocity-limited %d, base request clamped %d, step refused %d, no markers %d\n",
-      r.velocityLimitedTicks, r.balanceClampedTicks, r.balanceRefusedTicks, r.noMarkerTicks);
+      "ticks velocity-limited %d, base request clamped %d, base motion held at a leg limit %d, "
+      "step refused %d, no markers %d\n",
+      r.velocityLimitedTicks, r.balanceClampedTicks, r.balanceBaseDroppedTicks,
+      r.balanceRefusedTicks, r.noMarkerTicks);
   summary += line;
   summary += std::string("state finite: ") + (r.finite ? "yes" : "NO") + "\n";
   summary += "wrote " + csv + plots + "\n";

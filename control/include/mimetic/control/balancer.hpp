@@ -32,15 +32,23 @@ struct BalancerParams {
   /// stance frame (roll x, pitch y, yaw z): beyond, feet cannot stay flat without stepping.
   Eigen::Vector3d maxBaseRotation = Eigen::Vector3d(0.15, 0.35, 0.4);
   Eigen::Vector2d cogOffset = Eigen::Vector2d::Zero();  ///< [m] target from the soles' midpoint
-  double maxBaseSpeed = 0.5;                            ///< [m/s] bound on the base's linear speed
-  double maxBaseAngularSpeed = 2.0;                     ///< [rad/s] bound on its angular speed
+  /// [m/s] bound on the base's linear speed. At 0.5 m/s JVRC-1's COG fell 9.6 mm behind its
+  /// target on one of the CMU punches; at 1.0 m/s it stays within 0.6 mm.
+  double maxBaseSpeed = 1.0;
+  double maxBaseAngularSpeed = 2.0;  ///< [rad/s] bound on its angular speed
+  /// [rad] the base motion the upper body asks for stops this far from a leg joint's limit;
+  /// the rest of the range is kept for moving the COG.
+  double legLimitMargin = 0.1;
 };
 
 enum class BalanceStatus : std::uint8_t {
   Ok,
   RequestClamped,  ///< the desired base height or rotation was outside the legs' range
   LegSingular,     ///< a leg Jacobian was (nearly) singular; the tick kept the last legs
-  LegLimit,        ///< the step would leave a leg joint's range or lift a sole; it was refused
+  /// the requested base rotation/height would leave a leg joint's range: only the COG was
+  /// compensated this tick (base orientation and height held)
+  BaseMotionDropped,
+  LegLimit,  ///< even the COG step would leave a leg joint's range or lift a sole: refused
 };
 const char* toString(BalanceStatus s) noexcept;
 
@@ -81,7 +89,7 @@ class Balancer {
  private:
   /// Newton steps on the sole poses; returns the largest remaining sole error [m + rad].
   double solveLegsOnSoles(Eigen::VectorXd& q) noexcept;
-  bool legsWithinLimits(const Eigen::VectorXd& q) const noexcept;
+  bool legsWithinLimits(const Eigen::VectorXd& q, double margin) const noexcept;
 
   const RobotModel& model_;
   BalancerParams params_;
