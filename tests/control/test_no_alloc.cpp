@@ -1,7 +1,9 @@
 // The kinematics and Horn's method allocate nothing after setup: the 2 ms loop may call them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
+#include <new>
 #include <random>
 #include <vector>
 
@@ -18,6 +20,22 @@ TEST(NoAlloc, GuardDetectsAnAllocation) {
   test::AllocGuard guard;
   auto p = std::make_unique<std::vector<int>>(100);
   EXPECT_GT(guard.allocations(), 0u) << "the detector must see a heap allocation";
+}
+
+// The nothrow operator new is replaced along with the throwing one: counted, and (under ASan)
+// std::stable_sort's nothrow buffer no longer mixes our allocator with the sanitizer's.
+TEST(NoAlloc, GuardCountsNothrowNewAndStableSortWorks) {
+  std::vector<int> v(1000);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<int>((i * 7919) % 1000);
+  std::size_t counted = 0;
+  {
+    test::AllocGuard g;
+    std::unique_ptr<int> p(new (std::nothrow) int(3));
+    counted = g.allocations();
+  }
+  EXPECT_GE(counted, 1u);
+  std::stable_sort(v.begin(), v.end());
+  EXPECT_TRUE(std::is_sorted(v.begin(), v.end()));
 }
 
 TEST(NoAlloc, KinematicsAfterConstructionAllocateNothing) {

@@ -4,6 +4,7 @@
 // complete and with 20 % of the markers missing per frame.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <random>
@@ -97,6 +98,33 @@ double heldOutAccuracy(double missingMarkers) {
     std::printf("\n");
   }
   return static_cast<double>(correct) / static_cast<double>(total);
+}
+
+// Table 1 of the paper: log P(O|λ) of three held-out observations (columns) under every model
+// (rows), the best of each column marked; the correct model must be the best.
+TEST(HmmSynthetic, TableOneForThreeObservations) {
+  const auto& motions = mocap::recognitionMotions();
+  const std::vector<mocap::Motion> observed = {
+      mocap::Motion::DualArmCircle, mocap::Motion::LeftHandUpDown, mocap::Motion::ByeBye};
+  std::vector<Recognition> columns;
+  for (mocap::Motion m : observed) {
+    columns.push_back(recognize(trained().models, features(m, kFirstHeldOutSeed + 7)));
+  }
+  std::printf("%-28s", "HMM \\ observed motion");
+  for (mocap::Motion m : observed) std::printf(" %18s", mocap::motionName(m));
+  std::printf("\n");
+  for (std::size_t row = 0; row < motions.size(); ++row) {
+    std::printf("%-28s", mocap::motionName(motions[row]));
+    for (const Recognition& r : columns) {
+      std::printf(" %17.1f%s", r.logLikelihoods(static_cast<Eigen::Index>(row)),
+                  r.best == static_cast<int>(row) ? "*" : " ");
+    }
+    std::printf("\n");
+  }
+  for (std::size_t c = 0; c < observed.size(); ++c) {
+    const auto expected = std::find(motions.begin(), motions.end(), observed[c]) - motions.begin();
+    EXPECT_EQ(columns[c].best, expected) << mocap::motionName(observed[c]);
+  }
 }
 
 TEST(HmmSynthetic, RecognizesHeldOutPerformances) {

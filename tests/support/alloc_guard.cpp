@@ -48,6 +48,15 @@ void operator delete(void* p) noexcept {
 void operator delete(void* p, std::size_t) noexcept {
   std::free(p);
 }
+// The nothrow forms too (std::stable_sort's buffer uses them): replacing only some forms makes
+// ASan report an alloc-dealloc mismatch between ours and its own.
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  ++tAllocations;
+  return std::malloc(size);
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
 #endif
 
 namespace mimetic::test {
