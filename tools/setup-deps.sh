@@ -10,6 +10,7 @@ packages=(
   clang-format clang-tidy
   gnuplot-nox
   libghmm-dev liblapacke-dev python3-pomegranate python3-numpy
+  user-mode-linux kmod iproute2 can-utils
 )
 
 missing=()

@@ -11,3 +11,17 @@ target_link_libraries(bench_mocap PRIVATE mimetic_test_support mimetic::learning
   benchmark::benchmark_main mimetic_warnings)
 add_executable(bench_hmm bench_hmm.cpp)
 target_link_libraries(bench_hmm PRIVATE mimetic::learning benchmark::benchmark_main mimetic_warnings)
+# Against GHMM (tests/oracle; bench_hmm_oracles.cpp). Same cache variables as tests/CMakeLists.txt,
+# which adds this directory before its own find_library calls. lapack_shim.cpp is compiled into
+# the executable (in a static library the linker would drop it).
+find_library(MIMETIC_GHMM_LIBRARY ghmm)
+find_path(MIMETIC_GHMM_INCLUDE_DIR ghmm/ghmm.h)
+find_library(MIMETIC_LAPACKE_LIBRARY lapacke)
+if(MIMETIC_GHMM_LIBRARY AND MIMETIC_GHMM_INCLUDE_DIR AND MIMETIC_LAPACKE_LIBRARY)
+  set(_oracle_dir ${CMAKE_CURRENT_SOURCE_DIR}/../oracle)
+  add_executable(bench_hmm_oracles bench_hmm_oracles.cpp ${_oracle_dir}/ghmm_support.cpp
+    ${_oracle_dir}/lapack_shim.cpp)
+  target_include_directories(bench_hmm_oracles PRIVATE ${_oracle_dir} ${MIMETIC_GHMM_INCLUDE_DIR})
+  target_link_libraries(bench_hmm_oracles PRIVATE mimetic::learning ${MIMETIC_GHMM_LIBRARY}
+    ${MIMETIC_LAPACKE_LIBRARY} benchmark::benchmark mimetic_warnings)
+endif()
