@@ -8,6 +8,8 @@ add_library(mimetic_control
   src/damping_design.cpp
   src/marker_controller.cpp
   src/balancer.cpp
+  src/impedance.cpp
+  src/external_torque.cpp
 )
 add_library(mimetic::control ALIAS mimetic_control)
 target_include_directories(mimetic_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -37,6 +37,9 @@ mimetic_add_test(test_control unit
   control/test_no_alloc.cpp
   control/test_marker_controller.cpp
   control/test_balancer.cpp
+  control/test_impedance.cpp
+  control/test_external_torque.cpp
+  control/test_hand_spring.cpp
 )
 mimetic_add_test(test_loader unit
   loader/test_yaml_node.cpp

@@ -61,6 +61,7 @@ hands:                            # frames J_h,k of sec. 5.2 and the wrist F/T s
   right:
     link: r_hand                  # hand frame (palm centre); the hand-spring hinge point
     wrist_marker: r_wrist_a       # marker whose distance measures contact (sec. 6.4)
+    hand_markers: [r_wrist_a, r_wrist_b, r_hand]  # the set H of sec. 5.2 (springs the hand spring takes over)
     ft_sensor_link: r_wrist_ft    # sensor frame; wrench measured there, in that frame (z down the forearm)
     # Mass and COG of r_hand + 3 finger links, computed and printed by make_default_robot.py
     # (zero configuration, in the r_wrist_ft frame; +z because that frame's z points to the hand).
@@ -69,6 +70,7 @@ hands:                            # frames J_h,k of sec. 5.2 and the wrist F/T s
   left:
     link: l_hand                  # hand frame (palm centre); the hand-spring hinge point
     wrist_marker: l_wrist_a       # marker whose distance measures contact (sec. 6.4)
+    hand_markers: [l_wrist_a, l_wrist_b, l_hand]  # the set H of sec. 5.2 (springs the hand spring takes over)
     ft_sensor_link: l_wrist_ft    # sensor frame; wrench measured there, in that frame
     mass_beyond_sensor_kg: 0.75   # static gravity compensation (sec. 5.1), script-computed
     cog_beyond_sensor_m: [0.005129, 0.000667, 0.077317]    # in the sensor frame, script-computed
@@ -84,3 +86,10 @@ simulated_inertia:                # diagonal constant M of eq. 2 (sec. 6.1)
   joint_kg_m2: 0.002              # lower bound of every joint's inertia (the value itself without a bandwidth)
   base_linear_kg: 1.0             # lower bound, base translation (xi_v)
   base_angular_kg_m2: 0.1         # lower bound, base rotation (xi_omega)
+
+impedance:                        # joint impedance of sec. 5.1 (eqs. 6-8): q from marker control is the equilibrium
+  default: {stiffness_Nm_per_rad: 100, max_torque_Nm: 10, inertia_Nm_s2_per_rad: 1.0}  # the paper's elbow (Figs. 10, 19)
+  damping_ratio: 0.7              # xi_I
+  damping: local                  # eq. 8 (local stiffness); 'secant' keeps damping at large deviations
+  max_deviation_rad: 0.5          # |q - q_c| bound per joint
+  velocity_limit_scale: 1.0       # commanded q_c rates within the URDF limits

@@ -74,12 +74,14 @@ hands:                            # frames J_h,k of sec. 5.2 and the wrist F/T s
   right:
     link: r_wrist                 # hand frame (URDF virtual wrist frame); the hand-spring hinge point
     wrist_marker: r_wrist_a       # marker whose distance measures contact (sec. 6.4)
+    hand_markers: [r_wrist_a, r_wrist_b, r_hand]  # the set H of sec. 5.2 (springs the hand spring takes over)
     ft_sensor_link: rhsensor      # sensor frame; wrench measured there, in that frame
     mass_beyond_sensor_kg: 1.7    # static gravity compensation (sec. 5.1)
     cog_beyond_sensor_m: [0.0, 0.003176, -0.103412]   # in the sensor frame
   left:
     link: l_wrist                 # hand frame (URDF virtual wrist frame); the hand-spring hinge point
     wrist_marker: l_wrist_a       # marker whose distance measures contact (sec. 6.4)
+    hand_markers: [l_wrist_a, l_wrist_b, l_hand]  # the set H of sec. 5.2 (springs the hand spring takes over)
     ft_sensor_link: lhsensor      # sensor frame; wrench measured there, in that frame
     mass_beyond_sensor_kg: 1.7    # static gravity compensation (sec. 5.1)
     cog_beyond_sensor_m: [0.0, -0.003176, -0.103412]  # in the sensor frame

@@ -113,6 +113,17 @@ MarkerController::MarkerController(const RobotModel& model, const MarkerControll
     limits_.push_back(lim);
     velocityLimit_.push_back(co.velocity > 0.0 ? params.velocityLimitScale * co.velocity : 1e9);
   }
+  handOf_.assign(model.markers.size(), -1);
+  for (int side = 0; side < 2; ++side) {
+    double sum = 0.0;
+    for (int m : model.hands[static_cast<std::size_t>(side)].handMarkers) {
+      handOf_[static_cast<std::size_t>(m)] = side;
+      sum += model.markers[static_cast<std::size_t>(m)].stiffness;
+    }
+    handStiffness_[static_cast<std::size_t>(side)] =
+        params.handSpringStiffness > 0.0 ? params.handSpringStiffness : sum;
+  }
+  handJ_.setZero(6, model.nv());
   DampingDesigner designer;
   if (!designer.design(K, mass_, params.dampingRatio, params.floorOmega, damping_)) {
     throw std::invalid_argument("damping design failed at the home posture of '" + model.name +
@@ -134,11 +145,34 @@ bool MarkerController::setDamping(const DampingMatrix& d) noexcept {
   return true;
 }
 
+double handSpringWeight(double expectedDistance, double dMin, double dFree) noexcept {
+  if (!(expectedDistance >= dMin)) return expectedDistance < dMin ? 1.0 : 0.0;  // NaN: off
+  if (expectedDistance > dFree) return 0.0;
+  return 1.0 - (expectedDistance - dMin) / (dFree - dMin);
+}
+
 ControlStatus MarkerController::update(const Eigen::Ref<const Eigen::Matrix3Xd>& targets,
                                        std::span<const std::uint8_t> visible, double dt) noexcept {
+  return update(targets, visible, dt, {});
+}
+
+ControlStatus MarkerController::update(const Eigen::Ref<const Eigen::Matrix3Xd>& targets,
+                                       std::span<const std::uint8_t> visible, double dt,
+                                       std::span<const HandSpringCommand> hands) noexcept {
   ControlStatus status = ControlStatus::Ok;
   forwardKinematics(model_, kin_, state_.base, state_.q);
   computeMarkerJacobians(model_, kin_);
+
+  // Which hands are reshaped this tick (sec. 5.2); their markers' springs become one wrench.
+  std::array<bool, 2> reshaped{};
+  std::array<Eigen::Vector3d, 2> handTorque{}, hinge{};
+  for (std::size_t side = 0; side < 2; ++side) {
+    reshaped[side] = side < hands.size() && hands[side].valid && hands[side].delta > 0.0 &&
+                     hands[side].target.allFinite();
+    handTorque[side].setZero();
+    hinge[side] =
+        kin_.linkPose[static_cast<std::size_t>(model_.hands[side].link)].p;  // hinge point
+  }
 
   // (eq. 3) spring forces of the visible markers.
   const Eigen::Index n = dofs();
@@ -152,18 +186,47 @@ ControlStatus MarkerController::update(const Eigen::Ref<const Eigen::Matrix3Xd>&
       status = ControlStatus::BadTarget;
       continue;
     }
-    Eigen::Vector3d extension = target - kin_.markerPosition.col(static_cast<Eigen::Index>(i));
+    const Eigen::Vector3d point = kin_.markerPosition.col(static_cast<Eigen::Index>(i));
+    Eigen::Vector3d extension = target - point;
     const double length = extension.norm();
     if (length > params_.maxSpringExtension) extension *= params_.maxSpringExtension / length;
     const Eigen::Vector3d f = model_.markers[i].stiffness * extension;
+    ++springs;
+    double weight = 1.0;  // of this spring's own J_i^T f_i
+    const int side = handOf_[i];
+    if (side >= 0 && reshaped[static_cast<std::size_t>(side)]) {
+      // A marker of H_k: its force gives way to the hand spring, its torque about the hinge
+      // point stays (see the blend below).
+      const auto k = static_cast<std::size_t>(side);
+      weight = 1.0 - std::min(hands[k].delta, 1.0);
+      handTorque[k] += (point - hinge[k]).cross(f);
+    }
     const auto row = 3 * static_cast<Eigen::Index>(i);
     for (Eigen::Index c = 0; c < n; ++c) {
       force_(c) +=
+          weight *
           kin_.markerJacobian.block<3, 1>(row, columns_[static_cast<std::size_t>(c)]).dot(f);
     }
-    ++springs;
   }
   if (springs == 0 && status == ControlStatus::Ok) status = ControlStatus::NoMarkers;
+  // The hand springs (sec. 5.2): J_h^T (delta F_h + (1 - delta) F_w, T_w). For markers rigidly
+  // on the hand sum J_i^T f_i = J_h^T (F_w, T_w), so this is (1 - delta) sum J_i^T f_i (above)
+  // plus J_h^T (delta F_h, delta T_w) (here): the paper's law, and continuous at delta = 0 even
+  // for markers of H on the forearm.
+  for (std::size_t side = 0; side < 2; ++side) {
+    if (!reshaped[side]) continue;
+    const double delta = std::min(hands[side].delta, 1.0);
+    Eigen::Vector3d pull = hands[side].target - hinge[side];
+    const double length = pull.norm();
+    if (length > params_.maxSpringExtension) pull *= params_.maxSpringExtension / length;
+    Vector6d wrench;
+    wrench.head<3>() = delta * handStiffness_[side] * pull;
+    wrench.tail<3>() = delta * handTorque[side];
+    frameJacobian(model_, kin_, model_.hands[side].link, handJ_);
+    for (Eigen::Index c = 0; c < n; ++c) {
+      force_(c) += handJ_.col(columns_[static_cast<std::size_t>(c)]).dot(wrench);
+    }
+  }
 
   // Hardware-limit repulsion (Hunt-Crossley) on the joints.
   for (int c = 0; c < upper_; ++c) {

@@ -193,6 +193,55 @@ TEST_F(RobotYaml, BandwidthOutOfRange) {
       {"simulated_inertia.bandwidth_rad_s", "out of range"});
 }
 
+TEST_F(RobotYaml, ImpedanceDefaultsAndOverrides) {
+  const RobotModel plain = loadRobot(test::writeScratch("yaml/robot.yaml", good()));
+  ASSERT_EQ(plain.impedance.joint.size(), static_cast<std::size_t>(plain.nq()));
+  EXPECT_DOUBLE_EQ(plain.impedance.joint[0].stiffness, 100.0);  // JointImpedance defaults
+  EXPECT_EQ(plain.impedance.damping, ImpedanceDamping::Local);
+  const RobotModel m = loadRobot(test::writeScratch(
+      "yaml/robot.yaml",
+      good() + "impedance:\n  default: {stiffness_Nm_per_rad: 50, max_torque_Nm: 5}\n"
+               "  joints: {shoulder: {inertia_Nm_s2_per_rad: 0.3}}\n  damping: secant\n"
+               "  max_deviation_rad: 0.3\n"));
+  const JointImpedance& sh =
+      m.impedance.joint[static_cast<std::size_t>(m.coordinateIndex("shoulder"))];
+  EXPECT_DOUBLE_EQ(sh.stiffness, 50.0);
+  EXPECT_DOUBLE_EQ(sh.maxTorque, 5.0);
+  EXPECT_DOUBLE_EQ(sh.inertia, 0.3);
+  EXPECT_DOUBLE_EQ(m.impedance.joint[static_cast<std::size_t>(m.coordinateIndex("neck"))].inertia,
+                   1.0);
+  EXPECT_EQ(m.impedance.damping, ImpedanceDamping::Secant);
+  EXPECT_DOUBLE_EQ(m.impedance.maxDeviation, 0.3);
+}
+
+TEST_F(RobotYaml, ImpedanceUnknownKey) {
+  expectError(good() + "impedance:\n  stiffnes: 3\n", {"impedance", "stiffnes", "unknown key"});
+}
+
+TEST_F(RobotYaml, ImpedanceUnknownDamping) {
+  expectError(good() + "impedance:\n  damping: viscous\n",
+              {"impedance.damping", "expected 'local' (eq. 8) or 'secant', got 'viscous'"});
+}
+
+TEST_F(RobotYaml, ImpedanceOfUnknownJoint) {
+  expectError(good() + "impedance:\n  joints: {elbw: {max_torque_Nm: 3}}\n",
+              {"impedance.joints.elbw", "no movable"});
+}
+
+TEST_F(RobotYaml, ImpedanceStiffnessOutOfRange) {
+  expectError(good() + "impedance:\n  default: {stiffness_Nm_per_rad: -1}\n",
+              {"impedance.default.stiffness_Nm_per_rad", "out of range"});
+}
+
+TEST_F(RobotYaml, HandMarkersDefaultAndUnknown) {
+  const RobotModel m = loadRobot(test::writeScratch("yaml/robot.yaml", good()));
+  ASSERT_FALSE(m.hands[0].handMarkers.empty());
+  EXPECT_EQ(m.hands[0].handMarkers.front(), m.hands[0].wristMarker);
+  expectError(
+      replaced(good(), "wrist_marker: wrist,", "wrist_marker: wrist, hand_markers: [wrst],"),
+      {"hands.right.hand_markers[0]", "no marker 'wrst'"});
+}
+
 TEST_F(RobotYaml, DataPathResolvesThroughEnvironment) {
   const std::string urdf = test::writeScratch("data/robots/m.urdf", test::miniUrdf());
   setenv("MIMETIC_DATA_DIR",

@@ -132,8 +132,8 @@ void readHands(const YamlNode& root, RobotModel& model, const std::string& urdf)
   const char* sides[2] = {"right", "left"};
   for (int s = 0; s < 2; ++s) {
     const YamlNode h = hands.at(sides[s]);
-    h.expectOnly(
-        {"link", "wrist_marker", "ft_sensor_link", "mass_beyond_sensor_kg", "cog_beyond_sensor_m"});
+    h.expectOnly({"link", "wrist_marker", "ft_sensor_link", "mass_beyond_sensor_kg",
+                  "cog_beyond_sensor_m", "hand_markers"});
     Hand& hand = model.hands[static_cast<std::size_t>(s)];
     hand.link = requireLink(model, h.at("link"), urdf);
     hand.sensorLink = requireLink(model, h.at("ft_sensor_link"), urdf);
@@ -142,7 +142,71 @@ void readHands(const YamlNode& root, RobotModel& model, const std::string& urdf)
     if (hand.wristMarker < 0) wm.fail("no marker '" + wm.asString() + "' in markers");
     hand.massBeyondSensor = h.at("mass_beyond_sensor_kg").asNumber(0.0, 50.0);
     hand.cogBeyondSensor = h.at("cog_beyond_sensor_m").asVector3();
+    // H of sec. 5.2: listed, or by default the wrist marker and every marker on the hand link.
+    hand.handMarkers.clear();
+    if (h.has("hand_markers")) {
+      const YamlNode list = h.at("hand_markers");
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string name = list.at(i).asString();
+        const int m = model.markerIndex(name);
+        if (m < 0) list.at(i).fail("no marker '" + name + "' in markers");
+        hand.handMarkers.push_back(m);
+      }
+      if (hand.handMarkers.empty()) list.fail("at least one hand marker is needed");
+    } else {
+      hand.handMarkers.push_back(hand.wristMarker);
+      for (std::size_t m = 0; m < model.markers.size(); ++m) {
+        if (model.markers[m].link == hand.link && static_cast<int>(m) != hand.wristMarker)
+          hand.handMarkers.push_back(static_cast<int>(m));
+      }
+    }
   }
+}
+
+// Optional (defaults of ImpedanceConfig and JointImpedance otherwise): the joint impedance of
+// sec. 5.1, a default for every joint and overrides by joint name.
+void readImpedance(const YamlNode& root, RobotModel& model) {
+  ImpedanceConfig& imp = model.impedance;
+  imp.joint.assign(static_cast<std::size_t>(model.nq()), JointImpedance{});
+  if (!root.has("impedance")) return;
+  const YamlNode in = root.at("impedance");
+  in.expectOnly({"default", "joints", "damping_ratio", "damping", "max_deviation_rad",
+                 "velocity_limit_scale"});
+  auto readJoint = [](const YamlNode& node, JointImpedance& j) {
+    node.expectOnly({"stiffness_Nm_per_rad", "max_torque_Nm", "inertia_Nm_s2_per_rad"});
+    if (node.has("stiffness_Nm_per_rad"))
+      j.stiffness = node.at("stiffness_Nm_per_rad").asNumber(1e-3, 1e6);
+    if (node.has("max_torque_Nm")) j.maxTorque = node.at("max_torque_Nm").asNumber(1e-3, 1e4);
+    if (node.has("inertia_Nm_s2_per_rad"))
+      j.inertia = node.at("inertia_Nm_s2_per_rad").asNumber(1e-4, 1e3);
+  };
+  JointImpedance base;
+  if (in.has("default")) readJoint(in.at("default"), base);
+  imp.joint.assign(static_cast<std::size_t>(model.nq()), base);
+  if (in.has("joints")) {
+    const YamlNode joints = in.at("joints");
+    for (const std::string& name : joints.keys()) {
+      const int c = model.coordinateIndex(name);
+      if (c < 0) joints.at(name).fail("no movable, non-mimic joint '" + name + "'");
+      readJoint(joints.at(name), imp.joint[static_cast<std::size_t>(c)]);
+    }
+  }
+  if (in.has("damping_ratio")) imp.dampingRatio = in.at("damping_ratio").asNumber(0.0, 10.0);
+  if (in.has("damping")) {
+    const YamlNode d = in.at("damping");
+    const std::string kind = d.asString();
+    if (kind == "local") {
+      imp.damping = ImpedanceDamping::Local;
+    } else if (kind == "secant") {
+      imp.damping = ImpedanceDamping::Secant;
+    } else {
+      d.fail("expected 'local' (eq. 8) or 'secant', got '" + kind + "'");
+    }
+  }
+  if (in.has("max_deviation_rad"))
+    imp.maxDeviation = in.at("max_deviation_rad").asNumber(1e-3, 3.2);
+  if (in.has("velocity_limit_scale"))
+    imp.velocityLimitScale = in.at("velocity_limit_scale").asNumber(1e-3, 1.0);
 }
 
 void readInertia(const YamlNode& root, RobotModel& model) {
@@ -195,7 +259,8 @@ RobotModel loadRobot(const std::string& yamlPath) {
   const YamlNode root = YamlNode::loadFile(yamlPath);
   root.expectOnly({"schema", "name", "urdf", "base_link", "joint_groups", "controlled_groups",
                    "upper_body_groups", "legs", "markers", "hands",
-                   "joint_limit_safety_distance_rad", "home_posture_rad", "simulated_inertia"});
+                   "joint_limit_safety_distance_rad", "home_posture_rad", "simulated_inertia",
+                   "impedance"});
   if (root.at("schema").asString() != kSchema) {
     root.at("schema").fail("expected '" + std::string(kSchema) + "'");
   }
@@ -231,6 +296,7 @@ RobotModel loadRobot(const std::string& yamlPath) {
   checkSafetyDistance(delta, model);
   readInertia(root, model);
   readHome(root, model);
+  readImpedance(root, model);
   return model;
 }
 

@@ -4,6 +4,9 @@
 //   (eq. 1)  dh_b/dt = h_b hat(xi)
 //   (eq. 2)  M nu_dot + C nu = (tau, f),  nu = (qdot_upper, xi), M diagonal and constant
 //   (eq. 3)  (tau, f) = -D nu + sum_{visible i} k_i J_i^T (r_d,i - r_i) + tau_l
+// or, with hand springs (sec. 5.2, the law that replaces eq. 3 during contact), the springs of
+// each hand's markers H_k summed into a wrench (F_w, T_w) about the hand frame and applied as
+// J_h,k^T (delta_k F_h,k + (1 - delta_k) F_w,k, T_w,k), F_h,k = k_h (partner hand - hand),
 // with D from the double-diagonalization design (damping_design.hpp), which may come from
 // another thread, and tau_l the hardware-limit repulsion. Beyond the paper: each spring's pull
 // saturates at maxSpringExtension, and the hardware limits themselves are a hard stop (the
@@ -13,6 +16,7 @@
 // Lifecycle: construct (configure: allocates, validates), reset (activate), update (real-time:
 // noexcept, allocation-free, returns a status).
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -37,6 +41,21 @@ struct MarkerControllerParams {
   double velocityLimitScale = 1.0;      ///< fraction of the URDF joint velocity limits
   double maxBaseLinearVelocity = 1.5;   ///< [m/s] bound on |v| of the simulated base
   double maxBaseAngularVelocity = 3.0;  ///< [rad/s] bound on |w|
+  /// [N/m] stiffness of the hand spring of sec. 5.2; 0 takes the sum of the stiffnesses of the
+  /// hand's markers (the set H), so the hand is held as firmly as its markers held it.
+  double handSpringStiffness = 0.0;
+};
+
+/// The weight delta_k of the hand spring (sec. 5.2) from the expected distance d_r,k between
+/// the robot's hand and the partner's corresponding hand: 1 below dMin, 0 above dFree, linear
+/// in between (the paper's 0.20 m and 0.35 m).
+double handSpringWeight(double expectedDistance, double dMin = 0.20, double dFree = 0.35) noexcept;
+
+/// What the contact reshaping asks of one robot hand this tick.
+struct HandSpringCommand {
+  double delta = 0.0;                                ///< delta_k in [0, 1]
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< the partner's hand, world [m]
+  bool valid = false;  ///< the target was measured; otherwise the hand follows its markers
 };
 
 enum class ControlStatus : std::uint8_t {
@@ -78,6 +97,10 @@ class MarkerController {
   /// has one entry per marker. Real-time safe.
   ControlStatus update(const Eigen::Ref<const Eigen::Matrix3Xd>& targets,
                        std::span<const std::uint8_t> visible, double dt) noexcept;
+  /// The same with the hand springs of sec. 5.2: `hands` is indexed by Side (empty: none).
+  ControlStatus update(const Eigen::Ref<const Eigen::Matrix3Xd>& targets,
+                       std::span<const std::uint8_t> visible, double dt,
+                       std::span<const HandSpringCommand> hands) noexcept;
 
   const MarkerControlState& state() const noexcept { return state_; }
   const KinematicsData& kinematics() const noexcept { return kin_; }
@@ -105,6 +128,9 @@ class MarkerController {
   ControlVector nu_;
   ControlVector force_;
   DampingMatrix damping_;
+  std::vector<int> handOf_;  // per marker: the Side whose set H it belongs to, or -1
+  std::array<double, 2> handStiffness_{};
+  Eigen::MatrixXd handJ_;  // 6 x nv scratch
 };
 
 }  // namespace mimetic

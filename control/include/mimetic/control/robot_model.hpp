@@ -54,7 +54,10 @@ struct MarkerPoint {
 
 /// A hand: the frame of J_h,k (sec. 5.2) and its wrist force/torque sensor (sec. 5.1).
 struct Hand {
-  int link = -1;                  ///< hand frame (palm centre); hinge point of the hand spring
+  int link = -1;  ///< hand frame (palm centre); hinge point of the hand spring
+  /// Markers "connected to the hand" (the set H of sec. 5.2): their springs are summed into the
+  /// wrench about the hinge point that the hand spring takes over during contact.
+  std::vector<int> handMarkers;
   int wristMarker = -1;           ///< index into markers; contact distance is measured here
   int sensorLink = -1;            ///< F/T sensor frame; wrenches are measured in it
   double massBeyondSensor = 0.0;  ///< [kg]
@@ -81,6 +84,26 @@ struct SimulatedInertia {
   double bandwidth = 0.0;    ///< [rad/s]; 0: use the values as they are
 };
 
+/// Joint impedance of sec. 5.1 (eqs. 6-8), per coordinate.
+struct JointImpedance {
+  double stiffness = 100.0;  ///< s_i,0 [Nm/rad], stiffness at the free equilibrium
+  double maxTorque = 10.0;   ///< tau_i,max [Nm], the bound of the stiffness torque (eq. 7)
+  double inertia = 1.0;      ///< m_i [Nm s^2/rad] (M_I = diag(m_i))
+};
+
+enum class ImpedanceDamping {
+  Local,   ///< eq. 8 with the local stiffness d tau_k / d dq: vanishes for large deviations
+  Secant,  ///< the paper's alternative tau_k(dq) / dq: stays positive
+};
+
+struct ImpedanceConfig {
+  std::vector<JointImpedance> joint;  ///< indexed like q
+  double dampingRatio = 0.7;          ///< xi_I
+  ImpedanceDamping damping = ImpedanceDamping::Local;
+  double maxDeviation = 0.5;        ///< [rad] bound on |q - q_c| per joint
+  double velocityLimitScale = 1.0;  ///< commanded q_c rates within this fraction of the URDF's
+};
+
 enum class Side { Right = 0, Left = 1 };
 
 struct RobotModel {
@@ -98,6 +121,7 @@ struct RobotModel {
   double jointLimitSafetyDistance = 0.1;  ///< delta of sec. 3.1 [rad]
   Eigen::VectorXd home;                   ///< home posture, indexed like q (knees bent) [rad]
   SimulatedInertia inertia;
+  ImpedanceConfig impedance;
   double totalMass = 0.0;  ///< [kg]
 
   int nq() const noexcept { return static_cast<int>(coordinates.size()); }

@@ -1,0 +1,153 @@
+// Hand-spring reshaping (sec. 5.2): the weight delta_k of the expected distance, the control law
+// that replaces eq. 3 (equal to eq. 3 as delta -> 0, bringing the hand to the partner's as
+// delta -> 1 while the other markers keep the pose), smooth activation, no allocation.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+
+#include "alloc_guard.hpp"
+#include "mimetic/control/marker_controller.hpp"
+#include "robots.hpp"
+
+namespace mimetic {
+namespace {
+
+constexpr double kDt = 0.002;
+
+const RobotModel& robot() {
+  return test::defaultRobot();
+}
+
+struct Scene {
+  Eigen::Matrix3Xd targets;
+  std::vector<std::uint8_t> visible;
+  Pose base;
+  Eigen::Vector3d rightHand;  // hinge point of the right hand at home
+};
+
+Scene homeScene() {
+  const RobotModel& m = robot();
+  Scene s;
+  KinematicsData kin(m);
+  forwardKinematics(m, kin, s.base, m.home);
+  computeMarkerPositions(m, kin);
+  s.targets = kin.markerPosition;
+  s.visible.assign(m.markers.size(), 1);
+  s.rightHand = kin.linkPose[static_cast<std::size_t>(m.hands[0].link)].p;
+  return s;
+}
+
+Eigen::Vector3d rightHinge(const MarkerController& c) {
+  KinematicsData kin(c.model());
+  forwardKinematics(c.model(), kin, c.state().base, c.state().q);
+  return kin.linkPose[static_cast<std::size_t>(c.model().hands[0].link)].p;
+}
+
+TEST(HandSpring, WeightFollowsTheExpectedDistance) {
+  EXPECT_EQ(handSpringWeight(0.05), 1.0);
+  EXPECT_EQ(handSpringWeight(0.20), 1.0);
+  EXPECT_NEAR(handSpringWeight(0.275), 0.5, 1e-12);
+  EXPECT_EQ(handSpringWeight(0.35), 0.0);
+  EXPECT_EQ(handSpringWeight(0.60), 0.0);
+  EXPECT_EQ(handSpringWeight(std::nan("")), 0.0);  // no expected distance: no hand spring
+  EXPECT_NEAR(handSpringWeight(0.3, 0.1, 0.5), 0.5, 1e-12);
+}
+
+TEST(HandSpring, HandMarkersAreTheWristAndHandMarkers) {
+  const RobotModel& m = robot();
+  for (const Hand& h : m.hands) {
+    ASSERT_EQ(h.handMarkers.size(), 3u);  // config: wrist a, wrist b, back of the hand
+    EXPECT_EQ(h.handMarkers.front(), h.wristMarker);
+  }
+}
+
+// As delta -> 0 the law is eq. 3 again (wrist markers included, although they sit on the
+// forearm): switching the hand spring on cannot jerk the arm.
+TEST(HandSpring, VanishingDeltaIsTheMarkerControlOfEquationThree) {
+  const RobotModel& m = robot();
+  Scene s = homeScene();
+  s.targets.colwise() += Eigen::Vector3d(0.05, -0.03, 0.08);  // pull everything somewhere
+  MarkerController plain(m, {}), reshaped(m, {});
+  plain.reset(m.home, s.base);
+  reshaped.reset(m.home, s.base);
+  std::array<HandSpringCommand, 2> hands{};
+  hands[0] = {1e-12, s.rightHand + Eigen::Vector3d(0.3, 0, 0), true};
+  for (int k = 0; k < 300; ++k) {
+    plain.update(s.targets, s.visible, kDt);
+    reshaped.update(s.targets, s.visible, kDt, hands);
+  }
+  EXPECT_LT((plain.state().q - reshaped.state().q).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((plain.state().base.p - reshaped.state().base.p).norm(), 1e-9);
+}
+
+TEST(HandSpring, FullDeltaBringsTheHandToThePartnersHand) {
+  const RobotModel& m = robot();
+  const Scene s = homeScene();
+  const Eigen::Vector3d partner = s.rightHand + Eigen::Vector3d(0.10, -0.05, 0.08);
+  for (double delta : {0.0, 1.0}) {
+    MarkerController c(m, {});
+    c.reset(m.home, s.base);
+    std::array<HandSpringCommand, 2> hands{};
+    hands[0] = {delta, partner, true};
+    for (int k = 0; k < 1500; ++k) c.update(s.targets, s.visible, kDt, hands);
+    const Eigen::Vector3d hinge = rightHinge(c);
+    std::printf("delta %.0f: right hand %.1f mm from the partner's, %.1f mm from home\n", delta,
+                1e3 * (hinge - partner).norm(), 1e3 * (hinge - s.rightHand).norm());
+    if (delta == 0.0) {
+      EXPECT_LT((hinge - s.rightHand).norm(), 0.005);  // the markers hold it at home
+    } else {
+      EXPECT_LT((hinge - partner).norm(), 0.02);  // the hand spring took over the position
+    }
+  }
+}
+
+// delta rises over 0.3 s as the expected distance falls from d_free to d_min: the joint rates
+// change smoothly (no jump at activation) and never need the velocity limiter; an abrupt switch
+// jerks harder.
+TEST(HandSpring, GradualActivationHasNoJump) {
+  const RobotModel& m = robot();
+  const Scene s = homeScene();
+  const Eigen::Vector3d partner = s.rightHand + Eigen::Vector3d(0.06, 0.0, 0.05);
+  auto worstRateChange = [&](bool gradual) {
+    MarkerController c(m, {});
+    c.reset(m.home, s.base);
+    double worst = 0.0;
+    Eigen::VectorXd previous = c.state().qdot;
+    for (int k = 0; k < 600; ++k) {
+      const double t = k * kDt;
+      const double distance =
+          gradual ? 0.35 - 0.15 * std::clamp((t - 0.2) / 0.3, 0.0, 1.0) : (t < 0.2 ? 0.40 : 0.10);
+      std::array<HandSpringCommand, 2> hands{};
+      hands[0] = {handSpringWeight(distance), partner, true};
+      const ControlStatus st = c.update(s.targets, s.visible, kDt, hands);
+      if (gradual) {
+        EXPECT_NE(st, ControlStatus::VelocityLimited) << "tick " << k;
+      }
+      worst = std::max(worst, (c.state().qdot - previous).cwiseAbs().maxCoeff());
+      previous = c.state().qdot;
+    }
+    return worst;
+  };
+  const double gradual = worstRateChange(true), abrupt = worstRateChange(false);
+  std::printf("largest joint-rate change per tick: gradual %.4f, abrupt %.4f rad/s\n", gradual,
+              abrupt);
+  EXPECT_LT(gradual, 0.5 * abrupt);
+}
+
+TEST(HandSpring, UpdateWithHandSpringsAllocatesNothing) {
+  const RobotModel& m = robot();
+  const Scene s = homeScene();
+  MarkerController c(m, {});
+  c.reset(m.home, s.base);
+  std::array<HandSpringCommand, 2> hands{};
+  hands[0] = {0.6, s.rightHand + Eigen::Vector3d(0.1, 0, 0), true};
+  hands[1] = {1.0, s.rightHand + Eigen::Vector3d(0.1, 0.4, 0), true};
+  c.update(s.targets, s.visible, kDt, hands);
+  test::AllocGuard g;
+  for (int k = 0; k < 50; ++k) c.update(s.targets, s.visible, kDt, hands);
+  EXPECT_EQ(g.allocations(), 0u);
+}
+
+}  // namespace
+}  // namespace mimetic
