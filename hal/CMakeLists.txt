@@ -9,3 +9,18 @@ add_library(mimetic_hal
 add_library(mimetic::hal ALIAS mimetic_hal)
 target_include_directories(mimetic_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mimetic_hal PRIVATE mimetic_warnings)
+# CANopen / CiA 402 / ATI NETCANOEM codecs and the bus planning (issue 7). The bus file is
+# validated with the loader's YamlNode and, optionally, against a RobotModel.
+target_sources(mimetic_hal PRIVATE
+  src/canopen/cob_id.cpp
+  src/canopen/sdo.cpp
+  src/canopen/pdo.cpp
+  src/canopen/emcy.cpp
+  src/canopen/drive_config.cpp
+  src/canopen/cia402.cpp
+  src/canopen/joint_units.cpp
+  src/ft/netcanoem.cpp
+  src/bus/bus_load.cpp
+  src/bus/can_config.cpp
+)
+target_link_libraries(mimetic_hal PUBLIC mimetic::model_loader)

@@ -19,6 +19,7 @@ add_library(mimetic_learning
   src/mocap/asf_kinematics.cpp
   src/mocap/virtual_markers.cpp
   src/imitation/imitation.cpp
+  src/contact/high_five.cpp
   src/hmm/chain.cpp
   src/hmm/gaussian_hmm.cpp
   src/hmm/full_covariance.cpp

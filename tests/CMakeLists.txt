@@ -76,6 +76,15 @@ mimetic_add_test(test_hal unit
   hal/test_mocap_receiver.cpp
 )
 target_link_libraries(test_hal PRIVATE mimetic::hal)
+# CANopen / CiA 402 / ATI NETCANOEM codecs and bus planning (issue 7): pure, no sockets.
+mimetic_add_test(test_canopen unit
+  hal/test_canopen_codecs.cpp
+  hal/test_canopen_cia402.cpp
+  hal/test_canopen_units.cpp
+  hal/test_ft_netcanoem.cpp
+  hal/test_bus_config.cpp
+)
+target_link_libraries(test_canopen PRIVATE mimetic::hal)
 mimetic_add_test(test_tools unit
   tools/test_mocap_cli.cpp
   tools/test_hmm_cli.cpp
@@ -87,6 +96,10 @@ mimetic_add_test(test_realdata_imitation realdata
   learning/test_realdata_imitation.cpp
 )
 target_link_libraries(test_realdata_imitation PRIVATE mimetic::learning)
+mimetic_add_test(test_contact unit
+  learning/test_high_five.cpp
+)
+target_link_libraries(test_contact PRIVATE mimetic::learning)
 mimetic_add_test(test_realdata_hmm realdata
   learning/test_realdata_hmm.cpp
 )
@@ -107,6 +120,12 @@ add_test(NAME cli.model_check_missing_file_message
   COMMAND mimetic model check ${CMAKE_SOURCE_DIR}/config/robots/no_such_robot.yaml)
 set_tests_properties(cli.model_check_missing_file_message PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "no_such_robot.yaml: cannot open the file")
+
+add_test(NAME cli.model_check_can_default
+  COMMAND mimetic model check ${CMAKE_SOURCE_DIR}/config/robots/default.yaml
+          --can ${CMAKE_SOURCE_DIR}/config/can/default.yaml)
+set_tests_properties(cli.model_check_can_default PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "12 buses, 30 drives, 2 F/T sensors")
 
 add_test(NAME cli.mocap_info_unreadable
   COMMAND mimetic mocap info ${CMAKE_SOURCE_DIR}/config/robots/default.urdf.c3d)

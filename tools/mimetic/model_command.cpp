@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "mimetic/control/kinematics.hpp"
+#include "mimetic/hal/bus/can_config.hpp"
 #include "mimetic/loader/robot_loader.hpp"
 
 namespace mimetic::cli {
@@ -84,7 +85,17 @@ void addModelCommand(CLI::App& app) {
   CLI::App* check = model->add_subcommand("check", "Load, validate and summarize a robot YAML");
   auto file = std::make_shared<std::string>();
   check->add_option("robot", *file, "robot YAML, e.g. config/robots/default.yaml")->required();
-  check->callback([file]() { printModel(loadRobot(*file)); });
+  auto can = std::make_shared<std::string>();
+  check->add_option("--can", *can,
+                    "bus file (e.g. config/can/default.yaml): validate it against the robot and "
+                    "print the worst-case load of every bus");
+  check->callback([file, can]() {
+    const RobotModel robot = loadRobot(*file);
+    printModel(robot);
+    if (!can->empty()) {
+      std::fputs(hal::bus::formatLoadTable(hal::bus::loadCanConfig(*can, &robot)).c_str(), stdout);
+    }
+  });
 }
 
 }  // namespace mimetic::cli
