@@ -219,10 +219,22 @@ ControlStatus MarkerController::update(const Eigen::Ref<const Eigen::Matrix3Xd>&
     Eigen::Vector3d pull = hands[side].target - hinge[side];
     const double length = pull.norm();
     if (length > params_.maxSpringExtension) pull *= params_.maxSpringExtension / length;
-    Vector6d wrench;
-    wrench.head<3>() = delta * handStiffness_[side] * pull;
-    wrench.tail<3>() = delta * handTorque[side];
     frameJacobian(model_, kin_, model_.hands[side].link, handJ_);
+    // Relative-velocity damping, critical for the hand's effective mass m = 3 / tr(J M^-1 J^T)
+    // along the spring (the linear rows of the hand Jacobian on the controlled columns).
+    Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+    double mobility = 0.0;
+    for (Eigen::Index c = 0; c < n; ++c) {
+      const auto col = handJ_.col(columns_[static_cast<std::size_t>(c)]).head<3>();
+      velocity += col * nu_(c);
+      mobility += col.squaredNorm() / mass_(c);
+    }
+    const double k = handStiffness_[side];
+    const double d =
+        mobility > 0.0 ? 2.0 * params_.handSpringDampingRatio * std::sqrt(k * 3.0 / mobility) : 0.0;
+    Vector6d wrench;
+    wrench.head<3>() = delta * (k * pull + d * (hands[side].targetVelocity - velocity));
+    wrench.tail<3>() = delta * handTorque[side];
     for (Eigen::Index c = 0; c < n; ++c) {
       force_(c) += handJ_.col(columns_[static_cast<std::size_t>(c)]).dot(wrench);
     }

@@ -72,7 +72,7 @@ TEST(HandSpring, VanishingDeltaIsTheMarkerControlOfEquationThree) {
   plain.reset(m.home, s.base);
   reshaped.reset(m.home, s.base);
   std::array<HandSpringCommand, 2> hands{};
-  hands[0] = {1e-12, s.rightHand + Eigen::Vector3d(0.3, 0, 0), true};
+  hands[0] = {1e-12, s.rightHand + Eigen::Vector3d(0.3, 0, 0), Eigen::Vector3d::Zero(), true};
   for (int k = 0; k < 300; ++k) {
     plain.update(s.targets, s.visible, kDt);
     reshaped.update(s.targets, s.visible, kDt, hands);
@@ -89,7 +89,7 @@ TEST(HandSpring, FullDeltaBringsTheHandToThePartnersHand) {
     MarkerController c(m, {});
     c.reset(m.home, s.base);
     std::array<HandSpringCommand, 2> hands{};
-    hands[0] = {delta, partner, true};
+    hands[0] = {delta, partner, Eigen::Vector3d::Zero(), true};
     for (int k = 0; k < 1500; ++k) c.update(s.targets, s.visible, kDt, hands);
     const Eigen::Vector3d hinge = rightHinge(c);
     std::printf("delta %.0f: right hand %.1f mm from the partner's, %.1f mm from home\n", delta,
@@ -119,7 +119,7 @@ TEST(HandSpring, GradualActivationHasNoJump) {
       const double distance =
           gradual ? 0.35 - 0.15 * std::clamp((t - 0.2) / 0.3, 0.0, 1.0) : (t < 0.2 ? 0.40 : 0.10);
       std::array<HandSpringCommand, 2> hands{};
-      hands[0] = {handSpringWeight(distance), partner, true};
+      hands[0] = {handSpringWeight(distance), partner, Eigen::Vector3d::Zero(), true};
       const ControlStatus st = c.update(s.targets, s.visible, kDt, hands);
       if (gradual) {
         EXPECT_NE(st, ControlStatus::VelocityLimited) << "tick " << k;
@@ -141,8 +141,8 @@ TEST(HandSpring, UpdateWithHandSpringsAllocatesNothing) {
   MarkerController c(m, {});
   c.reset(m.home, s.base);
   std::array<HandSpringCommand, 2> hands{};
-  hands[0] = {0.6, s.rightHand + Eigen::Vector3d(0.1, 0, 0), true};
-  hands[1] = {1.0, s.rightHand + Eigen::Vector3d(0.1, 0.4, 0), true};
+  hands[0] = {0.6, s.rightHand + Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d::Zero(), true};
+  hands[1] = {1.0, s.rightHand + Eigen::Vector3d(0.1, 0.4, 0), Eigen::Vector3d::Zero(), true};
   c.update(s.targets, s.visible, kDt, hands);
   test::AllocGuard g;
   for (int k = 0; k < 50; ++k) c.update(s.targets, s.visible, kDt, hands);

@@ -44,6 +44,10 @@ struct MarkerControllerParams {
   /// [N/m] stiffness of the hand spring of sec. 5.2; 0 takes the sum of the stiffnesses of the
   /// hand's markers (the set H), so the hand is held as firmly as its markers held it.
   double handSpringStiffness = 0.0;
+  /// Beyond the paper: the hand spring also damps the hand's velocity relative to the partner's
+  /// hand (ratio of critical, for the hand's effective mass in the simulated dynamics), so the
+  /// hands meet at matched speed instead of colliding. 0 turns it off.
+  double handSpringDampingRatio = 1.0;
 };
 
 /// The weight delta_k of the hand spring (sec. 5.2) from the expected distance d_r,k between
@@ -53,8 +57,9 @@ double handSpringWeight(double expectedDistance, double dMin = 0.20, double dFre
 
 /// What the contact reshaping asks of one robot hand this tick.
 struct HandSpringCommand {
-  double delta = 0.0;                                ///< delta_k in [0, 1]
-  Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< the partner's hand, world [m]
+  double delta = 0.0;                                        ///< delta_k in [0, 1]
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();          ///< the partner's hand, world [m]
+  Eigen::Vector3d targetVelocity = Eigen::Vector3d::Zero();  ///< its velocity [m/s]
   bool valid = false;  ///< the target was measured; otherwise the hand follows its markers
 };
 

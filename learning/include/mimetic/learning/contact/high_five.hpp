@@ -1,0 +1,93 @@
+#pragma once
+// The contact experiment of sec. 6.4 (Figs. 20-23), offline: the robot performs a Right Hand High
+// Five against a simulated partner whose hand is not where it was when the motion was learned.
+// Per 2 ms tick: marker control of the robot's reference motion (sec. 3.1) with the hand springs
+// of sec. 5.2 (delta from the expected hand distance d_r), the partner's palm as a stiff contact
+// body, the wrist F/T reading it produces, the external joint torques (sec. 5.1) and the joint
+// impedance (eqs. 6-8) whose output q_c is the robot that touches.
+//
+// The robot's reference is a synthetic person's high five retargeted to the robot; "where the
+// motion was learned" is a nominal partner (another synthetic person, facing the robot) placed so
+// that its right palm meets the robot's at the moment of the high five. The expected distance
+// d_r(t) is the robot-to-nominal-partner palm distance: what sec. 4.4 step 4 adds to the motion
+// primitive. A trial moves the partner and changes its timing. Not real-time code: it builds and
+// runs a whole session.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "mimetic/control/hand_approach.hpp"
+#include "mimetic/control/marker_controller.hpp"
+#include "mimetic/control/robot_model.hpp"
+#include "mimetic/learning/mocap/marker_sequence.hpp"
+#include "mimetic/learning/mocap/marker_set.hpp"
+
+namespace mimetic {
+
+struct HighFiveSetup {
+  unsigned robotDemonstrationSeed = 1;  ///< the synthetic person the robot's motion comes from
+  unsigned partnerSeed = 2;             ///< the synthetic partner
+  double contactRadius = 0.04;       ///< [m] palm points closer than this are in contact (2 palms)
+  double preload = 0.01;             ///< [m] the hand spring aims this far into the partner's palm
+  double dMin = 0.20, dFree = 0.35;  ///< the delta ramp of sec. 5.2 [m]
+  HandApproachParams approach;       ///< how the hand spring's attachment closes the gap
+};
+
+struct HighFiveTrial {
+  Eigen::Vector3d partnerOffset = Eigen::Vector3d::Zero();  ///< [m] from the nominal place
+  double partnerSpeed = 1.0;         ///< the partner's time runs this much faster (timing +-20 %)
+  bool reshape = true;               ///< hand springs on (sec. 5.2) or plain marker following
+  double contactStiffness = 2000.0;  ///< [N/m] the partner's palm
+  double contactDamping = 0.5;       ///< Hunt-Crossley factor [s/m]
+  bool recordSamples = false;        ///< keep the time series (for plots)
+};
+
+struct HighFiveSample {
+  double t = 0.0, delta = 0.0, expectedDistance = 0.0, distance = 0.0, wristDistance = 0.0;
+  double leftDistance = 0.0;  ///< robot left palm to the partner's left palm [m]
+  double force = 0.0;         ///< contact force magnitude [N]
+  Eigen::Vector3d robotPalm = Eigen::Vector3d::Zero(), partnerPalm = Eigen::Vector3d::Zero();
+};
+
+struct HighFiveResult {
+  double closestWristDistance = 1e9;  ///< robot r_wrist_a to the partner's r_wrist_a [m]
+  double closestPalmDistance = 1e9;   ///< palm points [m]
+  double peakForce = 0.0;             ///< [N]
+  bool touched = false;               ///< the palms were in contact at some tick
+  double maxDelta = 0.0;
+  double maxDeltaStep = 0.0;        ///< largest change of delta in one tick
+  double worstVelocityRatio = 0.0;  ///< max over ticks and joints |qc_dot| / limit
+  bool finite = true;
+  std::vector<HighFiveSample> samples;
+};
+
+/// Everything a trial needs, computed once: the retargeted reference, the robot's reference palm
+/// path, the nominal partner and the expected distance.
+class HighFiveSession {
+ public:
+  /// Throws std::invalid_argument if the robot has no marker of the set or the reference never
+  /// raises the hand.
+  HighFiveSession(const RobotModel& robot, const mocap::MarkerSet& set,
+                  const HighFiveSetup& setup = {});
+  HighFiveResult run(const HighFiveTrial& trial) const;
+
+  double contactTime() const noexcept { return contactTime_; }  ///< [s] the nominal high five
+  double duration() const noexcept { return duration_; }
+  /// The expected distance d_r at time t (right hand) [m].
+  double expectedDistance(double t) const noexcept;
+
+ private:
+  const RobotModel& robot_;
+  const mocap::MarkerSet& set_;
+  HighFiveSetup setup_;
+  std::vector<int> setIndex_;
+  mocap::MarkerSequence reference_;  // robot targets per frame, robot world (retargeted)
+  mocap::MarkerSequence partner_;    // the partner at the nominal place, robot world
+  std::vector<double> expected_;     // d_r per reference frame
+  Eigen::VectorXd q0_;
+  Pose base0_;
+  double contactTime_ = 0.0, duration_ = 0.0, rate_ = 100.0;
+  double partnerShift_ = 0.0;  // partner clip time = robot time + shift (nominal)
+};
+
+}  // namespace mimetic
