@@ -9,6 +9,13 @@ add_library(mimetic_hal
 add_library(mimetic::hal ALIAS mimetic_hal)
 target_include_directories(mimetic_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mimetic_hal PRIVATE mimetic_warnings)
+# The CAN channel (issue 7): abstract channel, SocketCAN backend, in-process bus for tests.
+target_sources(mimetic_hal PRIVATE
+  src/can/can_error.cpp
+  src/can/can_channel.cpp
+  src/can/socketcan_channel.cpp
+  src/can/inprocess_bus.cpp
+)
 # CANopen / CiA 402 / ATI NETCANOEM codecs and the bus planning (issue 7). The bus file is
 # validated with the loader's YamlNode and, optionally, against a RobotModel.
 target_sources(mimetic_hal PRIVATE

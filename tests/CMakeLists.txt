@@ -74,6 +74,7 @@ target_link_libraries(test_realdata_mocap PRIVATE mimetic::learning)
 mimetic_add_test(test_hal unit
   hal/test_mocap_stream.cpp
   hal/test_mocap_receiver.cpp
+  hal/test_can_channel.cpp
 )
 target_link_libraries(test_hal PRIVATE mimetic::hal)
 # CANopen / CiA 402 / ATI NETCANOEM codecs and bus planning (issue 7): pure, no sockets.
@@ -148,6 +149,7 @@ add_test(NAME cli.imitate_bad_robot
   COMMAND mimetic imitate synthetic:squat --robot ${CMAKE_SOURCE_DIR}/config/robots/README.md -o ${CMAKE_BINARY_DIR}/cli_bad)
 set_tests_properties(cli.imitate_bad_robot PROPERTIES LABELS unit WILL_FAIL TRUE)
 
+add_subdirectory(hil)  # label hil: SocketCAN on vcan inside user-mode Linux (tests/hil/run-in-uml.sh)
 if(MIMETIC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()

@@ -18,6 +18,9 @@ for preset in dev asan; do
   # Skipped tests (realdata without ../shared/data) say why in their output; show it.
   grep -h "^shared data file .* not found" "build/$preset/Testing/Temporary/LastTest.log" \
     | sort -u | sed 's/^/skipped: /' || true
+  # ctest's hil.uml ran the HIL suite inside user-mode Linux (tests/hil/run-in-uml.sh): its verdict.
+  grep -h "^run-in-uml: \|^HIL measurement:" "build/$preset/Testing/Temporary/LastTest.log" \
+    | sed 's/^/hil: /' || true
 done
 
 echo "== style"

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "alloc_guard.hpp"
+#include "can_frames.hpp"
 #include "mimetic/hal/canopen/cob_id.hpp"
 #include "mimetic/hal/canopen/drive_config.hpp"
 #include "mimetic/hal/canopen/emcy.hpp"
@@ -15,12 +16,7 @@ namespace mimetic::hal::canopen {
 namespace {
 
 CanFrame classic(std::uint32_t id, std::initializer_list<std::uint8_t> bytes) {
-  CanFrame f;
-  f.id = id;
-  f.length = static_cast<std::uint8_t>(bytes.size());
-  std::size_t i = 0;
-  for (std::uint8_t b : bytes) f.data[i++] = b;
-  return f;
+  return test::canFrame(id, bytes);
 }
 
 TEST(CobId, PredefinedConnectionSet) {

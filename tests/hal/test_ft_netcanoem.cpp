@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "alloc_guard.hpp"
+#include "can_frames.hpp"
 #include "mimetic/hal/ft/netcanoem.hpp"
 
 namespace mimetic::hal::ft {
@@ -11,12 +12,7 @@ namespace {
 constexpr std::uint8_t kBase = 0x01;
 
 CanFrame raw(std::uint32_t id, std::initializer_list<std::uint8_t> bytes) {
-  CanFrame f;
-  f.id = id;
-  f.length = static_cast<std::uint8_t>(bytes.size());
-  std::size_t i = 0;
-  for (std::uint8_t b : bytes) f.data[i++] = b;
-  return f;
+  return test::canFrame(id, bytes);
 }
 
 // The hand-computed example: rows Fx..Tz of C, counts per force 100, per torque 1000.

@@ -1,0 +1,111 @@
+#include "mimetic/hal/can/inprocess_bus.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace mimetic::hal::can {
+namespace {
+
+std::uint64_t monotonicNs() noexcept {
+  timespec ts{};
+  ::clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000ULL +
+         static_cast<std::uint64_t>(ts.tv_nsec);
+}
+
+}  // namespace
+
+std::size_t InProcessBus::endpointCount() const {
+  const std::lock_guard lock(mutex_);
+  return endpoints_.size();
+}
+
+void InProcessBus::attach(InProcessChannel* endpoint) {
+  const std::lock_guard lock(mutex_);
+  endpoints_.push_back(endpoint);
+}
+
+void InProcessBus::detach(InProcessChannel* endpoint) noexcept {
+  const std::lock_guard lock(mutex_);
+  std::erase(endpoints_, endpoint);
+}
+
+std::size_t InProcessBus::inject(const CanFrame& frame) noexcept {
+  return deliver(nullptr, frame);
+}
+
+std::size_t InProcessBus::deliver(const InProcessChannel* from, const CanFrame& frame) noexcept {
+  CanFrame stamped = frame;
+  stamped.timestampNs = monotonicNs();
+  const std::lock_guard lock(mutex_);
+  std::size_t delivered = 0;
+  for (InProcessChannel* e : endpoints_) {
+    if (e->accept(stamped, e == from)) ++delivered;
+  }
+  return delivered;
+}
+
+InProcessChannel::InProcessChannel(InProcessBus& bus, InProcessEndpointConfig config)
+    : bus_(bus), config_(std::move(config)) {
+  if (config_.queueCapacity == 0) {
+    throw std::invalid_argument("in-process CAN endpoint '" + config_.name +
+                                "': queueCapacity must be at least 1");
+  }
+  ring_.resize(config_.queueCapacity);
+  bus_.attach(this);
+}
+
+InProcessChannel::~InProcessChannel() {
+  bus_.detach(this);
+}
+
+std::uint64_t InProcessChannel::overflowCount() const noexcept {
+  const std::lock_guard lock(bus_.mutex_);
+  return overflow_;
+}
+
+std::size_t InProcessChannel::pending() const noexcept {
+  const std::lock_guard lock(bus_.mutex_);
+  return count_;
+}
+
+bool InProcessChannel::accept(const CanFrame& frame, bool own) noexcept {
+  if (own && !config_.receiveOwnMessages) return false;
+  if (frame.error) {
+    if (!config_.errorFrames) return false;
+  } else {
+    if (frame.fd && !config_.fd) return false;  // a classic controller sees an FD frame as noise
+    if (!passesAny(config_.filters, frame)) return false;
+  }
+  if (count_ == ring_.size()) {
+    ++overflow_;
+    return false;
+  }
+  ring_[(head_ + count_) % ring_.size()] = frame;
+  ++count_;
+  return true;
+}
+
+bool InProcessChannel::doSend(const CanFrame& frame, std::error_code& ec) noexcept {
+  ec = validateForSend(frame, config_.fd);
+  if (ec) return false;
+  bus_.deliver(this, frame);
+  return true;
+}
+
+bool InProcessChannel::doReceive(CanFrame& frame, std::error_code& ec) noexcept {
+  const std::lock_guard lock(bus_.mutex_);
+  if (count_ == 0) {
+    ec = std::make_error_code(std::errc::operation_would_block);
+    return false;
+  }
+  frame = ring_[head_];
+  head_ = (head_ + 1) % ring_.size();
+  --count_;
+  ec.clear();
+  return true;
+}
+
+}  // namespace mimetic::hal::can

@@ -1,0 +1,24 @@
+# Hardware-in-loop tests (issue 7): the SocketCAN channel on real kernel vcan interfaces.
+#   test_hil_socketcan   label `hil`: skips outside the UML guest (no vcan), saying how to run it
+#   hil.uml              labels `hil;uml`: boots user-mode Linux with vcan0-3 and runs the label
+#                        `hil` tests inside (excluding `uml`), so plain `ctest` and `ctest -L hil`
+#                        really exercise them. tests/hil/run-in-uml.sh BUILD_DIR does the same by hand.
+if(MIMETIC_SANITIZE)
+  # AddressSanitizer cannot run inside user-mode Linux (its shadow memory is larger than a UML
+  # process's address space), so here the HIL binary is built with UBSan only, from the CAN
+  # sources themselves rather than the ASan-instrumented mimetic::hal.
+  file(GLOB MIMETIC_HIL_CAN_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/hal/src/can/*.cpp)
+  add_executable(test_hil_socketcan test_hil_socketcan.cpp ${MIMETIC_HIL_CAN_SOURCES})
+  target_include_directories(test_hil_socketcan PRIVATE ${PROJECT_SOURCE_DIR}/hal/include)
+  target_compile_options(test_hil_socketcan PRIVATE -fno-sanitize=address)
+  target_link_options(test_hil_socketcan PRIVATE -fno-sanitize=address)
+  target_link_libraries(test_hil_socketcan PRIVATE GTest::gtest_main mimetic_warnings)
+  gtest_discover_tests(test_hil_socketcan PROPERTIES LABELS hil
+    SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" DISCOVERY_TIMEOUT 60)
+else()
+  mimetic_add_test(test_hil_socketcan hil test_hil_socketcan.cpp)
+  target_link_libraries(test_hil_socketcan PRIVATE mimetic::hal)
+endif()
+
+add_test(NAME hil.uml COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-in-uml.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(hil.uml PROPERTIES LABELS "hil;uml" TIMEOUT 400 SKIP_RETURN_CODE 77)
