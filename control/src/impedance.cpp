@@ -90,12 +90,12 @@ ImpedanceStatus JointImpedanceController::update(const Eigen::Ref<const Eigen::V
       rate = 0.0;
       status = ImpedanceStatus::DeviationLimited;
     }
-    // q_c = q - dq: bound its rate (qdot - dqdot) to the joint's velocity limit.
+    // q_c = q + e: bound its rate (qdot + edot) to the joint's velocity limit.
     const double lim = velocityLimit_[i];
-    const double commanded = qdot[j] - rate;
+    const double commanded = qdot[j] + rate;
     if (std::abs(commanded) > lim) {
       const double bounded = std::copysign(lim, commanded);
-      rate = qdot[j] - bounded;
+      rate = bounded - qdot[j];
       dev = dq_(k) + dt * rate;
       if (status == ImpedanceStatus::Ok) status = ImpedanceStatus::VelocityLimited;
     }
@@ -103,8 +103,8 @@ ImpedanceStatus JointImpedanceController::update(const Eigen::Ref<const Eigen::V
     dqd_(k) = rate;
     tauK_(k) = spring.torque;
     damping_(k) = d;
-    qc[j] = q[j] - dev;
-    qcdot[j] = qdot[j] - rate;
+    qc[j] = q[j] + dev;
+    qcdot[j] = qdot[j] + rate;
   }
   return status;
 }

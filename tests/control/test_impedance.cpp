@@ -42,7 +42,7 @@ Trace simulate(const RobotModel& m, Torque torque, double seconds) {
     tau[elbow] = torque(k * kDt);
     c.update(q, qdot, tau, kDt, qc, qcd);
     r.tauExt.push_back(tau[elbow]);
-    r.deviation.push_back(q[elbow] - qc[elbow]);
+    r.deviation.push_back(qc[elbow] - q[elbow]);  // the joint yields along tau_ext
     r.stiffnessTorque.push_back(c.stiffnessTorque()(0));
   }
   return r;
@@ -127,6 +127,16 @@ TEST(JointImpedance, SmallStepIsDampedWithXiPointSeven) {
   EXPECT_GT(overshoot, 0.02);
   EXPECT_LT(overshoot, 0.08);
   std::printf("step of 1 Nm: overshoot %.1f %% (xi = 0.7 gives 4.6 %%)\n", 100 * overshoot);
+}
+
+// A push on the joint moves the commanded joint along the push (and a pull the other way):
+// the compliance a person touching the robot feels.
+TEST(JointImpedance, TheJointYieldsInTheDirectionOfTheExternalTorque) {
+  for (double push : {2.0, -2.0}) {
+    const Trace r = simulate(elbowRobot(10.0), [push](double) { return push; }, 2.0);
+    EXPECT_GT(push * r.deviation.back(), 0.0) << push;
+    EXPECT_NEAR(r.deviation.back(), 10.0 * std::atanh(push / 10.0) / 100.0, 1e-6);
+  }
 }
 
 TEST(JointImpedance, WithoutExternalTorqueTheCommandIsTheEquilibrium) {

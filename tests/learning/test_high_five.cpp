@@ -56,10 +56,10 @@ TEST(HighFive, FarPartnerIsMissedWithoutReshaping) {
 }
 
 // 200 trials, the partner moved by +-15 cm per axis and its timing changed by +-20 %: the same
-// trials with and without reshaping. The target (palms touch in >= 99 %, peak force
-// < 50 N) is not reached yet (see the printed figures); what is asserted is that reshaping makes
-// contact much more often than plain following, that delta ramps without switching and that the
-// commanded rates stay within the limits.
+// trials with and without reshaping. Measured: palms touch in 162 with reshaping against 15
+// without, peak force below 50 N in 190. The targets (>= 99 % touching, < 50 N in every
+// trial) are not reached yet; asserted are bounds a regression would break: at least 3/4 touch,
+// at least 90 % stay below 50 N, delta ramps without switching, rates within the limits.
 TEST(HighFive, ReshapingMakesContactFarMoreOftenThanFollowing) {
   std::mt19937 rng(2010);
   std::uniform_real_distribution<double> offset(-0.15, 0.15), speed(0.8, 1.2);
@@ -90,7 +90,9 @@ TEST(HighFive, ReshapingMakesContactFarMoreOftenThanFollowing) {
       "|qc_dot|/limit %.2f; largest delta step per tick %.4f\n",
       touched, touchedPlain, closeWrists, gentle, forces[forces.size() / 2], forces.back(),
       worstVelocity, worstDeltaStep);
-  EXPECT_GE(touched, touchedPlain + trials / 5);
+  EXPECT_GE(touched, touchedPlain + trials / 2);
+  EXPECT_GE(touched, 3 * trials / 4);
+  EXPECT_GE(gentle, 9 * trials / 10);
   EXPECT_LE(worstVelocity, 1.0 + 1e-9);
   EXPECT_LT(worstDeltaStep, 0.05);  // delta ramps over several ticks: no switch
 }

@@ -160,7 +160,7 @@ HighFiveResult HighFiveSession::run(const HighFiveTrial& trial) const {
   const bool withPartner = partner_.frameCount() > 0;
   HighFiveResult out;
 
-  MarkerController control(robot, {});
+  MarkerController control(robot, setup_.control);
   control.reset(q0_, base0_);
   JointImpedanceController impedance(robot, robot.upperBody);
   ExternalTorqueEstimator estimator(robot, {});
@@ -178,6 +178,7 @@ HighFiveResult HighFiveSession::run(const HighFiveTrial& trial) const {
   const Hand& left = robot.hands[1];
   double previousDistance = 1e9, previousDelta = 0.0;
   HandApproach approach(setup_.approach);
+  Eigen::Vector3d approachSide = -Eigen::Vector3d::UnitX();
 
   const int ticks = static_cast<int>(duration_ / kDt);
   for (int tick = 0; tick < ticks; ++tick) {
@@ -224,16 +225,23 @@ HighFiveResult HighFiveSession::run(const HighFiveTrial& trial) const {
                                               (palmAt(partner_, set_, partnerTime + h, true) -
                                                palmAt(partner_, set_, partnerTime - h, true)) /
                                               (2.0 * h);
-      // The goal: the robot's palm pressed `preload` into the partner's, on the side the robot's
-      // hand (q_c, last tick) is on, so the spring never pulls it through the partner's palm.
+      // The goal: the robot's palm pressed `preload` into the partner's, from the side the robot's
+      // hand (q_c) was on when the spring engaged. Fixed for the approach, so the spring never
+      // pulls the hand around or through the partner's palm.
       forwardKinematics(robot, kin, control.state().base, qc);
       const Eigen::Vector3d hand = kin.linkPose[static_cast<std::size_t>(right.link)].p;
-      Eigen::Vector3d side = hand - partnerPalm;
-      side = side.norm() > 1e-6 ? Eigen::Vector3d(side.normalized())
-                                : Eigen::Vector3d(-Eigen::Vector3d::UnitX());
-      const Eigen::Vector3d goal = partnerPalm + (setup_.contactRadius - setup_.preload) * side;
-      if (!approach.active()) approach.reset(hand);
-      hands[0].target = approach.update(goal, partnerVelocity, kDt);
+      if (!approach.active()) {
+        approach.reset(hand);
+        const Eigen::Vector3d from = hand - partnerPalm;
+        approachSide = from.norm() > 1e-6 ? Eigen::Vector3d(from.normalized())
+                                          : Eigen::Vector3d(-Eigen::Vector3d::UnitX());
+      }
+      const Eigen::Vector3d goal =
+          partnerPalm + (setup_.contactRadius - setup_.preload) * approachSide;
+      // The wrist sensor's estimate of how hard the palms press (last tick).
+      const double pressing =
+          std::max(0.0, estimator.externalWrench(Side::Right).head<3>().dot(approachSide));
+      hands[0].target = approach.update(goal, partnerVelocity, pressing, kDt);
       hands[0].targetVelocity = approach.velocity();
     } else {
       approach.deactivate();

@@ -1,7 +1,11 @@
 #pragma once
 // Position-based joint impedance with bounded stiffness torque (sec. 5.1): the marker controller's
-// q is the virtual equilibrium, q_c = q - dq is what the joints are commanded, and
+// q is the virtual equilibrium, q_c is what the joints are commanded, and
 //   (eq. 6)  M_I ddq_dd + D_I(dq) dq_d + tau_k(dq) = tau_ext
+// Sign: the paper names the deviation dq = q - q_c; integrated literally with that dq, eq. 6 would
+// move the commanded joint against the external torque and press harder into a contact. The
+// impedance a person feels yields along the torque, so eq. 6 is integrated for dq = q_c - q
+// (the same equation for the deviation of q_c from q, measured the other way).
 //   (eq. 7)  tau_k,i = tau_i,max tanh(s_i,0 dq_i / tau_i,max)
 //   (eq. 8)  D_I = diag(2 xi_I sqrt(m_i s_i(dq_i))),  s_i = d tau_k,i / d dq_i (or the secant)
 // so a contact force deflects the arm by at most what tau_max allows against it, and the
@@ -56,7 +60,8 @@ class JointImpedanceController {
                          Eigen::Ref<Eigen::VectorXd> qc,
                          Eigen::Ref<Eigen::VectorXd> qcdot) noexcept;
 
-  /// dq = q - q_c per controlled joint, its rate, the last stiffness torque and damping.
+  /// dq = q_c - q per controlled joint (see the sign note above), its rate, the last stiffness
+  /// torque and damping.
   const ControlVector& deviation() const noexcept { return dq_; }
   const ControlVector& deviationRate() const noexcept { return dqd_; }
   const ControlVector& stiffnessTorque() const noexcept { return tauK_; }

@@ -24,6 +24,16 @@
 
 namespace mimetic {
 
+/// Marker control for contact: the hand spring four times the hand markers' 3000 N/m, so the
+/// hand reaches a partner standing up to 15 cm from where the motion was learned (measured:
+/// 3000 N/m touches in 68 % of the randomized trials, 12000 in 87 %, 24000 in 92 % but presses
+/// harder).
+inline MarkerControllerParams contactMarkerControl() {
+  MarkerControllerParams p;
+  p.handSpringStiffness = 12000.0;
+  return p;
+}
+
 struct HighFiveSetup {
   unsigned robotDemonstrationSeed = 1;  ///< the synthetic person the robot's motion comes from
   unsigned partnerSeed = 2;             ///< the synthetic partner
@@ -31,6 +41,7 @@ struct HighFiveSetup {
   double preload = 0.01;             ///< [m] the hand spring aims this far into the partner's palm
   double dMin = 0.20, dFree = 0.35;  ///< the delta ramp of sec. 5.2 [m]
   HandApproachParams approach;       ///< how the hand spring's attachment closes the gap
+  MarkerControllerParams control = contactMarkerControl();  ///< including the hand spring
 };
 
 struct HighFiveTrial {
