@@ -5,7 +5,11 @@
 
 #include <random>
 
+#include <array>
+
 #include "mimetic/control/balancer.hpp"
+#include "mimetic/control/external_torque.hpp"
+#include "mimetic/control/impedance.hpp"
 #include "mimetic/control/marker_controller.hpp"
 #include "mimetic/loader/robot_loader.hpp"
 #include "robots.hpp"
@@ -65,6 +69,42 @@ void BM_Balancer_Update(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(b.update(q, qdot, r, 0.002));
 }
 BENCHMARK(BM_Balancer_Update);
+
+// Issue 5: what compliant contact adds per tick: the marker update with both hand springs on
+// (to compare with BM_MarkerController_Update), and the external torques from both wrist sensors
+// plus the joint impedance of every upper-body joint.
+void BM_MarkerController_UpdateWithHandSprings(benchmark::State& state) {
+  const RobotModel& m = robot();
+  MarkerController c(m, {});
+  c.reset(m.home, standingBasePose(m, m.home));
+  const Eigen::Matrix3Xd targets = targetsNearHome(m);
+  const std::vector<std::uint8_t> visible(m.markers.size(), 1);
+  std::array<HandSpringCommand, 2> hands{};
+  hands[0] = {0.6, targets.col(m.hands[0].wristMarker) + Eigen::Vector3d(0.1, 0, 0),
+              Eigen::Vector3d::Zero(), true};
+  hands[1] = {1.0, targets.col(m.hands[1].wristMarker) + Eigen::Vector3d(0.1, 0, 0),
+              Eigen::Vector3d::Zero(), true};
+  for (auto _ : state) benchmark::DoNotOptimize(c.update(targets, visible, 0.002, hands));
+}
+BENCHMARK(BM_MarkerController_UpdateWithHandSprings);
+
+void BM_ExternalTorqueAndImpedance(benchmark::State& state) {
+  const RobotModel& m = robot();
+  ExternalTorqueParams p;
+  p.compensateInertia = true;
+  ExternalTorqueEstimator e(m, p);
+  JointImpedanceController imp(m, m.upperBody);
+  const Pose base = standingBasePose(m, m.home);
+  std::array<WristWrench, 2> measured{e.gravityLoad(Side::Right, m.home, base),
+                                      e.gravityLoad(Side::Left, m.home, base)};
+  measured[0].force.x() += 5.0;
+  Eigen::VectorXd q = m.home, qdot = Eigen::VectorXd::Zero(m.nq()), tau = qdot, qc = q, qcd = q;
+  for (auto _ : state) {
+    e.update(measured, qc, base, 0.002, tau);
+    benchmark::DoNotOptimize(imp.update(q, qdot, tau, 0.002, qc, qcd));
+  }
+}
+BENCHMARK(BM_ExternalTorqueAndImpedance);
 
 }  // namespace
 
