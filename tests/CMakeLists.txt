@@ -128,6 +128,12 @@ add_test(NAME cli.model_check_can_default
 set_tests_properties(cli.model_check_can_default PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "12 buses, 30 drives, 2 F/T sensors")
 
+add_test(NAME cli.experiment_high_five
+  COMMAND mimetic experiment high-five --robot ${CMAKE_SOURCE_DIR}/config/robots/default.yaml
+          -o ${CMAKE_BINARY_DIR}/cli_high_five)
+set_tests_properties(cli.experiment_high_five PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "palms touched: yes")
+
 add_test(NAME cli.mocap_info_unreadable
   COMMAND mimetic mocap info ${CMAKE_SOURCE_DIR}/config/robots/default.urdf.c3d)
 set_tests_properties(cli.mocap_info_unreadable PROPERTIES LABELS unit WILL_FAIL TRUE)

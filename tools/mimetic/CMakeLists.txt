@@ -6,6 +6,7 @@ add_executable(mimetic
   train_command.cpp
   recognize_command.cpp
   generate_command.cpp
+  experiment_command.cpp
   clip_features.cpp
   plot.cpp
 )

@@ -1,10 +1,11 @@
-// `mimetic`: the project's command-line tool. Subcommands: model, mocap, imitate (more arrive with
-// the motion-capture, imitation, learning and experiment issues).
+// `mimetic`: the project's command-line tool. Subcommands: model, mocap, imitate, train, recognize,
+// generate, experiment.
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
 
 #include "commands.hpp"
+#include "experiment_command.hpp"
 #include "generate_command.hpp"
 #include "recognize_command.hpp"
 #include "train_command.hpp"
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
     mimetic::cli::addTrainCommand(app);
     mimetic::cli::addRecognizeCommand(app);
     mimetic::cli::addGenerateCommand(app);
+    mimetic::cli::addExperimentCommand(app);
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
