@@ -61,6 +61,11 @@ TEST(HighFive, FarPartnerIsMissedWithoutReshaping) {
 // trial) are not reached yet; asserted are bounds a regression would break: at least 3/4 touch,
 // at least 90 % stay below 50 N, delta ramps without switching, rates within the limits.
 TEST(HighFive, ReshapingMakesContactFarMoreOftenThanFollowing) {
+#if defined(__SANITIZE_ADDRESS__)
+  // 400 whole sessions take minutes unoptimized under ASan; the tests above run the same code
+  // under it, and the dev build runs this one.
+  GTEST_SKIP() << "400 contact simulations are left to the optimized build";
+#endif
   std::mt19937 rng(2010);
   std::uniform_real_distribution<double> offset(-0.15, 0.15), speed(0.8, 1.2);
   int touched = 0, touchedPlain = 0, closeWrists = 0, gentle = 0;
