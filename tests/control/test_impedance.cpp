@@ -133,7 +133,8 @@ TEST(JointImpedance, SmallStepIsDampedWithXiPointSeven) {
 // the compliance a person touching the robot feels.
 TEST(JointImpedance, TheJointYieldsInTheDirectionOfTheExternalTorque) {
   for (double push : {2.0, -2.0}) {
-    const Trace r = simulate(elbowRobot(10.0), [push](double) { return push; }, 2.0);
+    const Trace r = simulate(
+        elbowRobot(10.0), [push](double) { return push; }, 2.0);
     EXPECT_GT(push * r.deviation.back(), 0.0) << push;
     EXPECT_NEAR(r.deviation.back(), 10.0 * std::atanh(push / 10.0) / 100.0, 1e-6);
   }

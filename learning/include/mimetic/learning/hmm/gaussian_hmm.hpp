@@ -117,8 +117,8 @@ struct TrainOptions {
   int states = 20;
   Topology topology = Topology::Periodic;
   Covariance covariance = Covariance::Diagonal;
-  int maxIterations = 100;      ///< M-steps at most
-  double tolerance = 1e-4;      ///< stop when (L_i - L_{i-1}) < tolerance * |L_{i-1}|
+  int maxIterations = 100;  ///< M-steps at most
+  double tolerance = 1e-4;  ///< stop when (L_i - L_{i-1}) < tolerance * |L_{i-1}|
   /// Absolute floor on every variance (feature units squared). Full covariances get the floor
   /// added where their diagonal falls below it, which keeps them positive definite.
   double varianceFloor = 1e-6;
