@@ -127,6 +127,7 @@ HighFiveSession::HighFiveSession(const RobotModel& robot, const mocap::MarkerSet
   partnerOptions.variation.labelSwapProbability = 0.0;
   const mocap::MarkerSequence other = mocap::synthesize(partnerOptions, set);
   std::vector<Eigen::Vector3d> otherPalm;
+  otherPalm.reserve(static_cast<std::size_t>(other.frameCount()));
   for (int f = 0; f < other.frameCount(); ++f) otherPalm.push_back(personPalm(other, set, f, true));
   const int partnerPeak = peakFrame(otherPalm, 0);
   Pose turn;

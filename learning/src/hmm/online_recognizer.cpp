@@ -89,8 +89,8 @@ OnlineStatus OnlineRecognizer::update(const double* values, const std::uint8_t* 
     auto term = term_.leftCols(n);
     term.array() =
         (f.means.array().colwise() - x0_.array()).square() * f.invVar.array() + f.logNorm.array();
-    f.logB.noalias() = term.transpose() * w_;
-    f.logB *= -0.5;
+    // One dot product per state (clang-analyzer misreads Eigen's gemv kernel here).
+    for (Index j = 0; j < n; ++j) f.logB(j) = -0.5 * term.col(j).dot(w_);
     // Prediction (with the restart mixture), then the update by the emission.
     if (first) {
       f.predicted = f.pi;
