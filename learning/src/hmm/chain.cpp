@@ -14,6 +14,26 @@ Eigen::MatrixXd logOrMinusInf(const Eigen::MatrixXd& p) {
   return p.unaryExpr([](double v) { return v > 0.0 ? std::log(v) : -kInf; });
 }
 
+Eigen::MatrixXd normalizeRows(const Eigen::MatrixXd& counts,
+                              const Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>& allowed,
+                              const Eigen::MatrixXd& fallback) {
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(counts.rows(), counts.cols());
+  for (Index i = 0; i < counts.rows(); ++i) {
+    double s = 0.0;
+    for (Index j = 0; j < counts.cols(); ++j) {
+      if (allowed(i, j)) s += counts(i, j);
+    }
+    if (s > 0.0) {
+      for (Index j = 0; j < counts.cols(); ++j) {
+        if (allowed(i, j)) a(i, j) = counts(i, j) / s;  // outside the mask: exactly 0
+      }
+    } else {
+      a.row(i) = fallback.row(i);
+    }
+  }
+  return a;
+}
+
 ForwardResult forward(const Eigen::VectorXd& pi, const Eigen::MatrixXd& A,
                       const Eigen::MatrixXd& logB) {
   const Index n = pi.size(), t = logB.cols();

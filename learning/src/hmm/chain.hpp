@@ -21,6 +21,13 @@ Posteriors posteriors(const Eigen::MatrixXd& A, const Eigen::MatrixXd& logB, For
 ViterbiResult viterbi(const Eigen::VectorXd& pi, const Eigen::MatrixXd& A,
                       const Eigen::MatrixXd& logB);
 
+/// The M-step of A (and of any row-stochastic matrix under a topology mask): `counts`
+/// normalized over the allowed entries of each row, exactly 0 outside them; a row with no mass
+/// keeps `fallback`'s row.
+Eigen::MatrixXd normalizeRows(const Eigen::MatrixXd& counts,
+                              const Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>& allowed,
+                              const Eigen::MatrixXd& fallback);
+
 /// log(p) elementwise, -inf where p <= 0.
 Eigen::MatrixXd logOrMinusInf(const Eigen::MatrixXd& p);
 

@@ -46,21 +46,6 @@ std::vector<int> alphabetSizes(const DiscreteHmm& model) {
   return k;
 }
 
-/// Normalizes `counts` over allowed entries; a row with no mass keeps `fallback`'s row.
-Eigen::MatrixXd normalizeRows(const Eigen::MatrixXd& counts, const BoolMatrix& allowed,
-                              const Eigen::MatrixXd& fallback) {
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(counts.rows(), counts.cols());
-  for (Index i = 0; i < counts.rows(); ++i) {
-    const double s = allowed.row(i).select(counts.row(i), 0.0).sum();
-    if (s > 0.0) {
-      a.row(i) = allowed.row(i).select(counts.row(i) / s, 0.0);  // outside the mask: exactly 0
-    } else {
-      a.row(i) = fallback.row(i);
-    }
-  }
-  return a;
-}
-
 /// Normalizes each column of `counts`; a column with no mass keeps `fallback`'s column.
 Eigen::MatrixXd normalizeColumns(const Eigen::MatrixXd& counts, const Eigen::MatrixXd& fallback) {
   Eigen::MatrixXd b = counts;
@@ -211,7 +196,7 @@ DiscreteHmm initializeUniform(const std::vector<DiscreteSequence>& sequences,
   // entries.
   const Eigen::MatrixXd mask = allowed.cast<double>();
   transitions = transitions.cwiseProduct(mask) + o.initialTransitionPseudoCount * mask;
-  m.A = normalizeRows(transitions, allowed, Eigen::MatrixXd::Identity(n, n));
+  m.A = chain::normalizeRows(transitions, allowed, Eigen::MatrixXd::Identity(n, n));
   const Eigen::VectorXd startMask = starts.cast<double>();
   const Eigen::VectorXd pi =
       (first + o.initialTransitionPseudoCount * startMask).cwiseProduct(startMask);
@@ -265,7 +250,7 @@ DiscreteHmm baumWelch(const DiscreteHmm& initial, const std::vector<DiscreteSequ
     // M-step: λ_{iter+1}. Entries outside the topology get no count and stay exactly 0.
     DiscreteHmm next;
     next.topology = model.topology;
-    next.A = normalizeRows(xi, allowed, model.A);
+    next.A = chain::normalizeRows(xi, allowed, model.A);
     const Eigen::VectorXd pi = first.cwiseProduct(starts.cast<double>());
     next.pi = pi.sum() > 0.0 ? Eigen::VectorXd(pi / pi.sum()) : model.pi;
     for (std::size_t s = 0; s < k.size(); ++s) {

@@ -275,26 +275,6 @@ void emissionMStep(const EmissionStats& st, const GlobalStats& g, const Eigen::M
   }
 }
 
-/// Normalizes `counts` over allowed entries; a row with no mass keeps `fallback`'s row.
-Eigen::MatrixXd normalizeRows(const Eigen::MatrixXd& counts, const BoolMatrix& allowed,
-                              const Eigen::MatrixXd& fallback) {
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(counts.rows(), counts.cols());
-  for (Index i = 0; i < counts.rows(); ++i) {
-    double s = 0.0;
-    for (Index j = 0; j < counts.cols(); ++j) {
-      if (allowed(i, j)) s += counts(i, j);
-    }
-    if (s > 0.0) {
-      for (Index j = 0; j < counts.cols(); ++j) {
-        if (allowed(i, j)) a(i, j) = counts(i, j) / s;  // outside the mask: exactly 0
-      }
-    } else {
-      a.row(i) = fallback.row(i);
-    }
-  }
-  return a;
-}
-
 /// Full covariances from the second moments; `model.variances` (the diagonal M-step) is the
 /// fallback for a state without fully observed frames and is then replaced by the diagonals.
 void setFullCovariances(const full::SecondMoments& moments, const GlobalStats& g,
@@ -346,7 +326,7 @@ GaussianHmm initializeUniform(const std::vector<Sequence>& sequences, const Trai
   // entries.
   transitions = transitions.cwiseProduct(allowed.cast<double>());
   transitions += o.initialTransitionPseudoCount * allowed.cast<double>();
-  m.A = normalizeRows(transitions, allowed, Eigen::MatrixXd::Identity(n, n));
+  m.A = chain::normalizeRows(transitions, allowed, Eigen::MatrixXd::Identity(n, n));
   Eigen::VectorXd pi = first + o.initialTransitionPseudoCount * starts.cast<double>();
   pi = pi.cwiseProduct(starts.cast<double>());
   m.pi = pi / pi.sum();
@@ -400,7 +380,7 @@ GaussianHmm baumWelch(const GaussianHmm& initial, const std::vector<Sequence>& s
     GaussianHmm next;
     next.topology = model.topology;
     next.covariance = model.covariance;
-    next.A = normalizeRows(xi, allowed, model.A);
+    next.A = chain::normalizeRows(xi, allowed, model.A);
     Eigen::VectorXd pi = first.cwiseProduct(starts.cast<double>());
     next.pi = pi.sum() > 0.0 ? Eigen::VectorXd(pi / pi.sum()) : model.pi;
     emissionMStep(st, g, model.means, model.variances, next.means, next.variances);
