@@ -75,7 +75,21 @@ if(CLANG_FORMAT)
   add_custom_target(format COMMAND ${CLANG_FORMAT} -i ${MIMETIC_ALL_SOURCES}
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} COMMENT "clang-format apply")
 endif()
-if(CLANG_TIDY)
+# run-clang-tidy (same package) runs one clang-tidy per core over the compilation database:
+# about half the serial time on two cores. The regex selects the project's own .cpp files
+# outside tests/.
+find_program(RUN_CLANG_TIDY NAMES run-clang-tidy run-clang-tidy-14)
+include(ProcessorCount)
+ProcessorCount(MIMETIC_TIDY_JOBS)
+if(MIMETIC_TIDY_JOBS EQUAL 0)
+  set(MIMETIC_TIDY_JOBS 1)
+endif()
+if(CLANG_TIDY AND RUN_CLANG_TIDY)
+  add_custom_target(tidy COMMAND ${RUN_CLANG_TIDY} -clang-tidy-binary ${CLANG_TIDY}
+    -p ${CMAKE_BINARY_DIR} -j ${MIMETIC_TIDY_JOBS} -quiet
+    "^${CMAKE_SOURCE_DIR}/(control|learning|hal|firmware|tools)/.*[.]cpp$"
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} COMMENT "clang-tidy check (${MIMETIC_TIDY_JOBS} jobs)")
+elseif(CLANG_TIDY)
   set(MIMETIC_TIDY_SOURCES ${MIMETIC_ALL_SOURCES})
   list(FILTER MIMETIC_TIDY_SOURCES INCLUDE REGEX "\\.cpp$")
   list(FILTER MIMETIC_TIDY_SOURCES EXCLUDE REGEX "/tests/")

@@ -31,3 +31,10 @@ target_sources(mimetic_hal PRIVATE
   src/bus/can_config.cpp
 )
 target_link_libraries(mimetic_hal PUBLIC mimetic::model_loader)
+# The CANopen master (issue 7): boot and SDO configuration, the CSP cycle per bus, and the
+# robot's I/O facade over all buses and the wrist sensors.
+target_sources(mimetic_hal PRIVATE
+  src/canopen/bus_boot.cpp
+  src/canopen/csp_bus.cpp
+  src/robot_io.cpp
+)

@@ -75,6 +75,7 @@ mimetic_add_test(test_hal unit
   hal/test_mocap_stream.cpp
   hal/test_mocap_receiver.cpp
   hal/test_can_channel.cpp
+  hal/test_csp_bus.cpp
 )
 target_link_libraries(test_hal PRIVATE mimetic::hal)
 # CANopen / CiA 402 / ATI NETCANOEM codecs and bus planning (issue 7): pure, no sockets.
