@@ -25,3 +25,6 @@ if(MIMETIC_GHMM_LIBRARY AND MIMETIC_GHMM_INCLUDE_DIR AND MIMETIC_LAPACKE_LIBRARY
   target_link_libraries(bench_hmm_oracles PRIVATE mimetic::learning ${MIMETIC_GHMM_LIBRARY}
     ${MIMETIC_LAPACKE_LIBRARY} benchmark::benchmark mimetic_warnings)
 endif()
+add_executable(bench_hal bench_hal.cpp)
+target_link_libraries(bench_hal PRIVATE mimetic::hal benchmark::benchmark mimetic_warnings)
+target_compile_definitions(bench_hal PRIVATE MIMETIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -6,7 +6,8 @@
 #
 # The development and CI machines have no CAN in their kernel; Debian's user-mode-linux has it
 # as modules. The guest boots with the host filesystem as its root (hostfs), loads can, can-raw,
-# can-dev and vcan, creates vcan0, vcan2, vcan3 (classic, MTU 16) and vcan1 (CAN FD, MTU 72),
+# can-dev and vcan, creates vcan0, vcan2, vcan3 (classic, MTU 16), vcan1 (CAN FD, MTU 72) and
+# can0..can11 (classic vcan, the default robot configuration's interface names),
 # runs `ctest -L hil -LE uml` on the tests of BUILD_DIR/tests/hil, writes the exit status and
 # the log to a fresh temporary directory, and powers off (tests/hil/uml-init.sh); this script
 # then prints the log and exits with that status. Exit status: the tests' status; 1 when UML is

@@ -45,10 +45,18 @@ setup() {
   for i in 0 1 2 3; do
     ip link set up "vcan$i" || return 1
   done
+  # The default robot's twelve classic buses (config/can/default.yaml: can0..can11) as vcan
+  # interfaces under the names the configuration uses, so the firmware's own config runs here.
+  for i in 0 1 2 3 4 5 6 7 8 9 10 11; do
+    ip link add dev "can$i" type vcan || return 1
+    ip link set "can$i" mtu 16 || return 1
+    ip link set up "can$i" || return 1
+  done
   echo "uml-init: kernel $(uname -r), interfaces:"
   for i in 0 1 2 3; do
     echo "  vcan$i mtu $(cat /sys/class/net/vcan$i/mtu)"
   done
+  echo "  can0..can11 (vcan) mtu $(cat /sys/class/net/can0/mtu)"
 }
 
 if ! setup >"$log" 2>&1; then

@@ -134,7 +134,7 @@ bool CspBus::onFrame(const can::CanFrame& frame, std::uint64_t nowNs) noexcept {
       Heartbeat hb;
       if (decodeHeartbeat(frame, hb) != FrameStatus::Ok) break;
       d.heartbeatSeen = true;
-      d.lastHeartbeatNs = nowNs;
+      d.faults.lastHeartbeatNs = nowNs;
       d.faults.nmtState = hb.state;
       if (hb.state != NmtState::Operational) latch(d, drive_fault::kNmtState, nowNs);
       return true;
@@ -173,7 +173,7 @@ void CspBus::closeFeedbackWindow(std::uint64_t nowNs) noexcept {
       }
     }
     if (params_.heartbeatTimeoutNs > 0 && d.heartbeatSeen &&
-        nowNs - d.lastHeartbeatNs > params_.heartbeatTimeoutNs) {
+        nowNs - d.faults.lastHeartbeatNs > params_.heartbeatTimeoutNs) {
       latch(d, drive_fault::kHeartbeatLost, nowNs);
     }
   }

@@ -49,6 +49,7 @@ struct DriveFaults {
   std::uint32_t emcyCount = 0;                ///< EMCY frames received (including resets, code 0)
   NmtState nmtState = NmtState::Operational;  ///< the state the last heartbeat reported
   std::uint64_t firstFaultNs = 0;             ///< time of the first latched bit
+  std::uint64_t lastHeartbeatNs = 0;          ///< when the last heartbeat came (0: never)
 };
 
 /// What the master knows of one drive after the latest frames.
@@ -141,7 +142,6 @@ class CspBus {
     DriveCommand command;
     bool tpdo1 = false, tpdo2 = false;  // since the last SYNC
     bool heartbeatSeen = false;
-    std::uint64_t lastHeartbeatNs = 0;
   };
   void latch(Drive& d, std::uint16_t bit, std::uint64_t nowNs) noexcept;
   void closeFeedbackWindow(std::uint64_t nowNs) noexcept;
