@@ -156,6 +156,10 @@ add_test(NAME cli.imitate_bad_robot
   COMMAND mimetic imitate synthetic:squat --robot ${CMAKE_SOURCE_DIR}/config/robots/README.md -o ${CMAKE_BINARY_DIR}/cli_bad)
 set_tests_properties(cli.imitate_bad_robot PROPERTIES LABELS unit WILL_FAIL TRUE)
 
+# The CAN master (RobotIo) against the plant emulator on in-process buses (issue 7).
+mimetic_add_test(test_robot_io unit hal/test_robot_io.cpp)
+target_link_libraries(test_robot_io PRIVATE mimetic::hal mimetic::plant)
+add_subdirectory(plant)  # the CAN device emulator (tools/plant)
 add_subdirectory(hil)  # label hil: SocketCAN on vcan inside user-mode Linux (tests/hil/run-in-uml.sh)
 if(MIMETIC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

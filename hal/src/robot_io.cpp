@@ -125,6 +125,7 @@ void RobotIo::configure(const canopen::BootClock& clock) {
   settings.interpolationPeriodMs =
       static_cast<std::uint8_t>(std::lround(config_.cyclePeriodS * 1000.0));
   canopen::bootDrives(boot, settings, options_.boot, clock);
+  for (const auto& bus : buses_) bus->csp->armHeartbeatConsumer(clock.now());
 
   // The sensors' calibration, one request at a time per sensor.
   for (const auto& sensor : sensors_) {
@@ -139,13 +140,11 @@ void RobotIo::configure(const canopen::BootClock& clock) {
         throw BootError(who + ": cannot send '" + cal.stepName() + "': " + ec.message());
       }
       const std::uint64_t start = clock.now();
-      bool advanced = false;
-      while (!advanced) {
+      const unsigned step = cal.step();
+      while (!cal.done() && cal.step() == step) {  // a matrix row takes three replies
         can::CanFrame f;
         if (bus.channel->receive(f, ec)) {
-          if (isSensorFrame(f, sensor->baseId)) {
-            advanced = cal.onFrame(f) == canopen::FrameStatus::Ok;
-          }
+          if (isSensorFrame(f, sensor->baseId)) cal.onFrame(f);
           continue;
         }
         if (clock.now() - start > options_.boot.sdoTimeoutNs) {
@@ -164,45 +163,55 @@ void RobotIo::configure(const canopen::BootClock& clock) {
 }
 
 void RobotIo::receive(std::uint64_t nowNs) noexcept {
+  for (std::size_t b = 0; b < buses_.size(); ++b) receiveBus(b, nowNs);
+  checkDeadlines(nowNs);
+}
+
+void RobotIo::receiveBus(std::size_t busIndex, std::uint64_t nowNs) noexcept {
   std::array<can::CanFrame, 32> batch;
-  for (const auto& busPtr : buses_) {
-    Bus& bus = *busPtr;
-    for (;;) {
-      std::error_code ec;
-      const std::size_t n = bus.channel->receiveBatch(batch, ec);
-      for (std::size_t i = 0; i < n; ++i) {
-        const can::CanFrame& f = batch[i];
-        bool routed = false;
-        for (const std::size_t s : bus.sensors) {
-          Sensor& sensor = *sensors_[s];
-          if (!isSensorFrame(f, sensor.baseId)) continue;
-          routed = true;
-          const auto st = sensor.reader.onFrame(f);
-          if (sensor.pending && st != ft::NetCanOemReader::Status::Waiting) {
-            sensor.pending = false;
-            sensor.state.status = st;
-            ++sensor.state.reads;
-            sensor.state.consecutiveTimeouts = 0;
-            sensor.state.fresh = st == ft::NetCanOemReader::Status::Ok;
-            if (!sensor.state.fresh) ++sensor.state.errors;
-          }
-          break;
+  Bus& bus = *buses_[busIndex];
+  for (;;) {
+    std::error_code ec;
+    const std::size_t n = bus.channel->receiveBatch(batch, ec);
+    for (std::size_t i = 0; i < n; ++i) {
+      const can::CanFrame& f = batch[i];
+      bool routed = false;
+      for (const std::size_t s : bus.sensors) {
+        Sensor& sensor = *sensors_[s];
+        if (!isSensorFrame(f, sensor.baseId)) continue;
+        routed = true;
+        const auto st = sensor.reader.onFrame(f);
+        if (sensor.pending && st != ft::NetCanOemReader::Status::Waiting) {
+          sensor.pending = false;
+          sensor.state.status = st;
+          ++sensor.state.reads;
+          sensor.state.consecutiveTimeouts = 0;
+          sensor.state.fresh = st == ft::NetCanOemReader::Status::Ok;
+          if (!sensor.state.fresh) ++sensor.state.errors;
         }
-        if (!routed && !bus.csp->onFrame(f, nowNs)) ++bus.unrouted;
+        break;
       }
-      if (n < batch.size() || ec) break;
+      if (!routed && !bus.csp->onFrame(f, nowNs)) ++bus.unrouted;
     }
+    if (n < batch.size() || ec) break;
   }
+}
+
+void RobotIo::checkDeadlines(std::uint64_t nowNs) noexcept {
   for (const auto& sensorPtr : sensors_) {
     Sensor& sensor = *sensorPtr;
     if (sensor.pending && sensor.reader.poll(nowNs) == ft::NetCanOemReader::Status::Timeout) {
-      sensor.pending = false;
-      sensor.state.status = ft::NetCanOemReader::Status::Timeout;
-      sensor.state.fresh = false;
-      ++sensor.state.timeouts;
-      if (++sensor.state.consecutiveTimeouts >= options_.ftTimeoutLimit) sensor.state.silent = true;
+      missedRead(sensor);
     }
   }
+}
+
+void RobotIo::missedRead(Sensor& sensor) noexcept {
+  sensor.pending = false;
+  sensor.state.status = ft::NetCanOemReader::Status::Timeout;
+  sensor.state.fresh = false;
+  ++sensor.state.timeouts;
+  if (++sensor.state.consecutiveTimeouts >= options_.ftTimeoutLimit) sensor.state.silent = true;
 }
 
 void RobotIo::send(std::span<const double> targets, std::uint64_t nowNs) noexcept {
@@ -217,6 +226,9 @@ void RobotIo::send(std::span<const double> targets, std::uint64_t nowNs) noexcep
     for (const std::size_t s : bus.sensors) {
       Sensor& sensor = *sensors_[s];
       if (bus.cycles % sensor.readEvery != 0) continue;
+      // A read still open when the next is due has missed its cycle: a timeout, whatever the
+      // reader's own deadline says (it restarts now).
+      if (sensor.pending) missedRead(sensor);
       std::error_code ec;
       sensor.state.fresh = false;
       if (bus.channel->send(sensor.reader.start(nowNs), ec)) sensor.pending = true;
@@ -301,6 +313,14 @@ const canopen::BusCounters& RobotIo::busCounters(std::size_t bus) const noexcept
 }
 std::uint64_t RobotIo::unroutedFrames(std::size_t bus) const noexcept {
   return buses_[bus]->unrouted;
+}
+
+std::vector<int> RobotIo::pollHandles() const {
+  std::vector<int> out;
+  for (const auto& bus : buses_) {
+    out.push_back(bus->channel->pollHandle());
+  }
+  return out;
 }
 
 int RobotIo::driveIndex(const std::string& joint) const {

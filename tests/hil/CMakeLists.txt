@@ -1,5 +1,6 @@
 # Hardware-in-loop tests (issue 7): the SocketCAN channel on real kernel vcan interfaces.
 #   test_hil_socketcan   label `hil`: skips outside the UML guest (no vcan), saying how to run it
+#   test_hil_robot       label `hil`: the CAN master against the mimetic-plant process
 #   hil.uml              labels `hil;uml`: boots user-mode Linux with vcan0-3 and runs the label
 #                        `hil` tests inside (excluding `uml`), so plain `ctest` and `ctest -L hil`
 #                        really exercise them. tests/hil/run-in-uml.sh BUILD_DIR does the same by hand.
@@ -15,9 +16,17 @@ if(MIMETIC_SANITIZE)
   target_link_libraries(test_hil_socketcan PRIVATE GTest::gtest_main mimetic_warnings)
   gtest_discover_tests(test_hil_socketcan PROPERTIES LABELS hil
     SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" DISCOVERY_TIMEOUT 60)
+  # test_hil_robot needs the whole HAL, the loader and the mimetic-plant binary, all ASan-built
+  # here: it runs from the dev build only.
 else()
   mimetic_add_test(test_hil_socketcan hil test_hil_socketcan.cpp)
   target_link_libraries(test_hil_socketcan PRIVATE mimetic::hal)
+  # The CAN master against the mimetic-plant process on the default robot's buses (can0..11).
+  mimetic_add_test(test_hil_robot hil test_hil_robot.cpp)
+  target_link_libraries(test_hil_robot PRIVATE mimetic::hal mimetic::plant)
+  target_compile_definitions(test_hil_robot PRIVATE MIMETIC_PLANT="$<TARGET_FILE:mimetic-plant>"
+    MIMETIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_hil_robot mimetic-plant)
 endif()
 
 add_test(NAME hil.uml COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-in-uml.sh ${CMAKE_BINARY_DIR})

@@ -16,7 +16,8 @@
 # UBSan only, so it runs).
 #
 # Environment: MIMETIC_UML (default linux.uml), MIMETIC_UML_TIMEOUT [s] (default 300),
-# MIMETIC_UML_MEM (default 256M), MIMETIC_UML_KEEP=1 keeps the temporary directory.
+# MIMETIC_UML_MEM (default 256M), MIMETIC_UML_KEEP=1 keeps the temporary directory;
+# MIMETIC_HIL_CYCLES is passed to the guest (test_hil_robot's cycle count, for profiling).
 set -uo pipefail
 export PATH="$PATH:/usr/sbin:/sbin"  # ip and insmod, for a non-root caller too
 
@@ -75,6 +76,7 @@ trap 'echo "run-in-uml: interrupted" >&2; exit 1' INT TERM
   printf 'hil_dir=%q\n' "$hil_dir"
   printf 'ctest_dir=%q\n' "$run/ctest"
   printf 'run=%q\n' "$run"
+  [[ -z ${MIMETIC_HIL_CYCLES:-} ]] || printf 'export MIMETIC_HIL_CYCLES=%q\n' "$MIMETIC_HIL_CYCLES"
   printf 'set --'
   if (($#)); then printf ' %q' "$@"; fi
   printf '\n'

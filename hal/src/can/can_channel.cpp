@@ -39,7 +39,15 @@ std::error_code validateForSend(const CanFrame& frame, bool fdEnabled) noexcept 
   return {};
 }
 
-std::size_t CanChannel::receiveBatch(std::span<CanFrame> frames, std::error_code& ec) noexcept {
+std::size_t CanChannel::doSendBatch(std::span<const CanFrame> frames,
+                                    std::error_code& ec) noexcept {
+  ec.clear();
+  std::size_t n = 0;
+  while (n < frames.size() && doSend(frames[n], ec)) ++n;
+  return n;
+}
+
+std::size_t CanChannel::doReceiveBatch(std::span<CanFrame> frames, std::error_code& ec) noexcept {
   std::size_t n = 0;
   ec.clear();
   while (n < frames.size()) {

@@ -8,6 +8,7 @@
 #include <sys/socket.h>
 #include <time.h>
 #include <unistd.h>
+#include <array>
 
 #include <algorithm>
 #include <cerrno>
@@ -180,6 +181,26 @@ std::error_code SocketCanChannel::openSocket(const SocketCanConfig& config, cons
   return {};
 }
 
+namespace {
+
+// A frame in the kernel's layout; returns the size to write (CAN_MTU or CANFD_MTU).
+std::size_t toKernel(const CanFrame& frame, canfd_frame& k) noexcept {
+  k.can_id = frame.extended ? (frame.id | CAN_EFF_FLAG) : frame.id;
+  if (frame.remote) k.can_id |= CAN_RTR_FLAG;
+  k.len = frame.length;
+  if (frame.fd && frame.bitrateSwitch) k.flags = CANFD_BRS;
+  // A remote frame carries its requested length as DLC but no data.
+  if (!frame.remote) std::memcpy(k.data, frame.data.data(), frame.length);
+  return frame.fd ? CANFD_MTU : CAN_MTU;
+}
+
+constexpr std::size_t kBatch = 32;  // frames per recvmmsg / sendmmsg call
+// Room for SO_TIMESTAMPNS (timespec) and SO_RXQ_OVFL (uint32).
+constexpr std::size_t kControlBytes =
+    CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t));
+
+}  // namespace
+
 bool SocketCanChannel::doSend(const CanFrame& frame, std::error_code& ec) noexcept {
   if (fd_ < 0) {
     ec = CanErrc::not_open;
@@ -188,13 +209,7 @@ bool SocketCanChannel::doSend(const CanFrame& frame, std::error_code& ec) noexce
   ec = validateForSend(frame, fd_enabled_);
   if (ec) return false;
   canfd_frame k{};
-  k.can_id = frame.extended ? (frame.id | CAN_EFF_FLAG) : frame.id;
-  if (frame.remote) k.can_id |= CAN_RTR_FLAG;
-  k.len = frame.length;
-  if (frame.fd && frame.bitrateSwitch) k.flags = CANFD_BRS;
-  // A remote frame carries its requested length as DLC but no data.
-  if (!frame.remote) std::memcpy(k.data, frame.data.data(), frame.length);
-  const std::size_t size = frame.fd ? CANFD_MTU : CAN_MTU;
+  const std::size_t size = toKernel(frame, k);
   const ssize_t n = ::send(fd_, &k, size, MSG_DONTWAIT);
   if (n < 0) {
     ec = errnoCode();
@@ -208,35 +223,65 @@ bool SocketCanChannel::doSend(const CanFrame& frame, std::error_code& ec) noexce
 }
 
 bool SocketCanChannel::doReceive(CanFrame& frame, std::error_code& ec) noexcept {
+  return doReceiveBatch(std::span<CanFrame>(&frame, 1), ec) == 1;
+}
+
+std::size_t SocketCanChannel::doReceiveBatch(std::span<CanFrame> frames,
+                                             std::error_code& ec) noexcept {
+  ec.clear();
   if (fd_ < 0) {
     ec = CanErrc::not_open;
-    return false;
+    return 0;
   }
-  canfd_frame k{};
-  iovec iov{&k, sizeof k};
-  // Room for SO_TIMESTAMPNS (timespec) and SO_RXQ_OVFL (uint32).
-  alignas(cmsghdr) unsigned char
-      control[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))];
-  msghdr msg{};
-  msg.msg_iov = &iov;
-  msg.msg_iovlen = 1;
-  msg.msg_control = control;
-  msg.msg_controllen = sizeof control;
-  const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
-  if (n < 0) {
-    ec = errnoCode();
-    if (ec == std::errc::resource_unavailable_try_again) {
-      ec = std::make_error_code(std::errc::operation_would_block);
+  std::array<canfd_frame, kBatch> k{};
+  std::array<iovec, kBatch> iov{};
+  alignas(cmsghdr) std::array<std::array<unsigned char, kControlBytes>, kBatch> control{};
+  std::array<mmsghdr, kBatch> msgs{};
+  std::size_t done = 0;
+  while (done < frames.size()) {
+    const std::size_t want = std::min(kBatch, frames.size() - done);
+    for (std::size_t i = 0; i < want; ++i) {
+      iov[i] = {&k[i], sizeof(canfd_frame)};
+      msgs[i] = {};
+      msgs[i].msg_hdr.msg_iov = &iov[i];
+      msgs[i].msg_hdr.msg_iovlen = 1;
+      msgs[i].msg_hdr.msg_control = control[i].data();
+      msgs[i].msg_hdr.msg_controllen = kControlBytes;
     }
-    return false;
+    const int n = ::recvmmsg(fd_, msgs.data(), static_cast<unsigned>(want), MSG_DONTWAIT, nullptr);
+    if (n < 0) {
+      const std::error_code e = errnoCode();
+      // Nothing pending: not an error for a batch, "would block" for a single receive.
+      if (e != std::errc::resource_unavailable_try_again) {
+        ec = e;
+      } else if (done == 0 && frames.size() == 1) {
+        ec = std::make_error_code(std::errc::operation_would_block);
+      }
+      return done;
+    }
+    const std::uint64_t monoNow = clockNs(CLOCK_MONOTONIC);  // one clock read per batch
+    for (int i = 0; i < n; ++i) {
+      if (!fromKernel(k[static_cast<std::size_t>(i)], msgs[static_cast<std::size_t>(i)], monoNow,
+                      frames[done])) {
+        ec = CanErrc::malformed_frame;
+        return done;
+      }
+      ++done;
+    }
+    if (static_cast<std::size_t>(n) < want) return done;  // the queue ran empty
   }
-  const auto size = static_cast<std::size_t>(n);
-  if ((size != CAN_MTU && size != CANFD_MTU) || (msg.msg_flags & MSG_TRUNC) != 0) {
-    ec = CanErrc::malformed_frame;
+  return done;
+}
+
+bool SocketCanChannel::fromKernel(const canfd_frame& k, const mmsghdr& m, std::uint64_t monoNow,
+                                  CanFrame& frame) noexcept {
+  const auto size = static_cast<std::size_t>(m.msg_len);
+  if ((size != CAN_MTU && size != CANFD_MTU) || (m.msg_hdr.msg_flags & MSG_TRUNC) != 0) {
     return false;
   }
   std::uint64_t stampNs = 0;
-  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+  auto* msg = const_cast<msghdr*>(&m.msg_hdr);  // the CMSG macros take a non-const header
+  for (cmsghdr* c = CMSG_FIRSTHDR(msg); c != nullptr; c = CMSG_NXTHDR(msg, c)) {
     if (c->cmsg_level != SOL_SOCKET) continue;
     if (c->cmsg_type == SO_TIMESTAMPNS) {
       timespec ts{};
@@ -247,7 +292,6 @@ bool SocketCanChannel::doReceive(CanFrame& frame, std::error_code& ec) noexcept 
       std::memcpy(&drops_, CMSG_DATA(c), sizeof drops_);
     }
   }
-  const std::uint64_t monoNow = clockNs(CLOCK_MONOTONIC);
   if (stampNs != 0) {
     // The kernel stamps with CLOCK_REALTIME; convert with the measured offset between the clocks
     // (one offset for many frames keeps their order exact).
@@ -272,8 +316,48 @@ bool SocketCanChannel::doReceive(CanFrame& frame, std::error_code& ec) noexcept 
   frame.length = k.len > maxLen ? maxLen : k.len;
   frame.data.fill(0);
   if (!frame.remote) std::memcpy(frame.data.data(), k.data, frame.length);
-  ec.clear();
   return true;
+}
+
+std::size_t SocketCanChannel::doSendBatch(std::span<const CanFrame> frames,
+                                          std::error_code& ec) noexcept {
+  ec.clear();
+  if (fd_ < 0) {
+    ec = CanErrc::not_open;
+    return 0;
+  }
+  std::array<canfd_frame, kBatch> k{};
+  std::array<iovec, kBatch> iov{};
+  std::array<mmsghdr, kBatch> msgs{};
+  std::size_t done = 0;
+  while (done < frames.size()) {
+    std::size_t want = 0;
+    while (want < kBatch && done + want < frames.size()) {
+      const CanFrame& f = frames[done + want];
+      ec = validateForSend(f, fd_enabled_);
+      if (ec) break;  // send the valid ones before it, then report
+      k[want] = {};
+      iov[want] = {&k[want], toKernel(f, k[want])};
+      msgs[want] = {};
+      msgs[want].msg_hdr.msg_iov = &iov[want];
+      msgs[want].msg_hdr.msg_iovlen = 1;
+      ++want;
+    }
+    if (want > 0) {
+      const int n = ::sendmmsg(fd_, msgs.data(), static_cast<unsigned>(want), MSG_DONTWAIT);
+      if (n < 0) {
+        ec = errnoCode();
+        return done;
+      }
+      done += static_cast<std::size_t>(n);
+      if (static_cast<std::size_t>(n) < want) {
+        ec = std::make_error_code(std::errc::no_buffer_space);  // the queue filled up
+        return done;
+      }
+    }
+    if (ec) return done;
+  }
+  return done;
 }
 
 std::string openErrorContext(std::string_view interface, const char* step, std::error_code ec) {

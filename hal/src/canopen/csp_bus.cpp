@@ -50,6 +50,7 @@ CspBus::CspBus(can::CanChannel& channel, std::vector<CspDriveSpec> drives,
     Drive d{spec, Cia402Drive(params.transitionTimeoutNs), {}, {}, {}};
     drives_.push_back(d);
   }
+  tx_.resize(drives_.size() + 2);  // the RPDOs, SYNC and the master's heartbeat
 }
 
 void CspBus::enable(std::uint64_t nowNs) noexcept {
@@ -70,6 +71,13 @@ void CspBus::clearFaults() noexcept {
     d.faults.bits = 0;
     d.faults.firstFaultNs = 0;
     d.feedback.staleCycles = 0;
+  }
+}
+
+void CspBus::armHeartbeatConsumer(std::uint64_t nowNs) noexcept {
+  for (Drive& d : drives_) {
+    d.heartbeatSeen = true;
+    d.faults.lastHeartbeatNs = nowNs;
   }
 }
 
@@ -201,23 +209,24 @@ void CspBus::send(std::span<const double> targets, std::uint64_t nowNs) noexcept
     d.command.targetCounts = out.targetPosition;
     d.command.status = out.status;
     d.command.reseeded = out.reseeded;
-    if (!channel_.send(encodeRpdo1(d.spec.node, {out.controlword, out.targetPosition}), ec)) {
-      ++counters_.sendFailures;
-    }
+    tx_[i] = encodeRpdo1(d.spec.node, {out.controlword, out.targetPosition});
     d.tpdo1 = d.tpdo2 = false;
     d.feedback.fresh = false;
   }
-  if (!channel_.send(syncFrame(), ec)) ++counters_.sendFailures;
-  ++counters_.cycles;
+  std::size_t count = drives_.size();
+  tx_[count++] = syncFrame();  // after every RPDO: the drives act on this cycle's targets
   if (params_.masterNodeId != 0 && params_.masterHeartbeatPeriodNs > 0 &&
       (!masterHeartbeatSent_ ||
        nowNs - lastMasterHeartbeatNs_ >= params_.masterHeartbeatPeriodNs)) {
-    if (!channel_.send(heartbeatFrame(params_.masterNodeId, NmtState::Operational), ec)) {
-      ++counters_.sendFailures;
-    }
+    tx_[count++] = heartbeatFrame(params_.masterNodeId, NmtState::Operational);
     lastMasterHeartbeatNs_ = nowNs;
     masterHeartbeatSent_ = true;
   }
+  // One batch: a single system call per bus and cycle on SocketCAN.
+  const std::size_t sent =
+      channel_.sendBatch(std::span<const can::CanFrame>(tx_.data(), count), ec);
+  counters_.sendFailures += count - sent;
+  ++counters_.cycles;
 }
 
 bool CspBus::feedbackComplete() const noexcept {

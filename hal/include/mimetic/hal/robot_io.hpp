@@ -63,7 +63,12 @@ class RobotIo {
   void configure(const canopen::BootClock& clock);
 
   // ---- real-time cycle ----
+  /// Drains every bus (receiveBus for each), then checks the sensors' read deadlines.
   void receive(std::uint64_t nowNs) noexcept;
+  /// Drains one bus only: for a caller that waits with poll() and knows which bus is readable
+  /// (pollHandles() order is bus order). Call checkDeadlines() after.
+  void receiveBus(std::size_t bus, std::uint64_t nowNs) noexcept;
+  void checkDeadlines(std::uint64_t nowNs) noexcept;
   /// `targets` [rad], one per drive in configuration order.
   void send(std::span<const double> targets, std::uint64_t nowNs) noexcept;
   /// Every drive's TPDOs and every requested F/T read arrived since the last send.
@@ -95,6 +100,9 @@ class RobotIo {
 
   // ---- configure time / diagnostics (allocate) ----
   const bus::CanConfig& config() const noexcept { return config_; }
+  /// The channels' poll descriptors (CanChannel::pollHandle), one per bus in bus order (-1 for
+  /// a channel without one), for a caller that waits for feedback with poll().
+  std::vector<int> pollHandles() const;
   /// The drive of a joint, or -1.
   int driveIndex(const std::string& joint) const;
   /// One line per faulted drive or sensor, e.g. "drive r_elbow_p (bus r_elbow, node 1): EMCY
@@ -107,6 +115,7 @@ class RobotIo {
   struct DriveRef {
     std::size_t bus = 0, local = 0;
   };
+  void missedRead(Sensor& sensor) noexcept;
 
   bus::CanConfig config_;
   RobotIoOptions options_;

@@ -60,7 +60,15 @@ class CanChannel {
   /// Receives up to frames.size() pending frames; returns how many. ec is empty after a full
   /// batch or when the queue ran empty (would_block is not an error here), set otherwise.
   /// Real-time safe.
-  std::size_t receiveBatch(std::span<CanFrame> frames, std::error_code& ec) noexcept;
+  std::size_t receiveBatch(std::span<CanFrame> frames, std::error_code& ec) noexcept {
+    return doReceiveBatch(frames, ec);
+  }
+  /// Queues frames in order; returns how many were queued (all of them, or up to the first
+  /// refusal, whose reason is in ec). SocketCAN does it in one sendmmsg call per 32 frames: a
+  /// cycle's RPDOs and SYNC cost one system call per bus. Real-time safe.
+  std::size_t sendBatch(std::span<const CanFrame> frames, std::error_code& ec) noexcept {
+    return doSendBatch(frames, ec);
+  }
 
   /// Throwing forms (setup code, tools): std::system_error naming the channel.
   void send(const CanFrame& frame);
@@ -71,6 +79,9 @@ class CanChannel {
   virtual std::string_view name() const noexcept = 0;
   /// True when the channel sends and receives CAN FD frames.
   virtual bool fdEnabled() const noexcept = 0;
+  /// A descriptor that poll()/epoll report readable when a frame is pending, or -1 when the
+  /// backend has none (the in-process bus). For event loops outside the real-time path.
+  virtual int pollHandle() const noexcept { return -1; }
 
  protected:
   CanChannel() = default;
@@ -78,6 +89,9 @@ class CanChannel {
  private:
   virtual bool doSend(const CanFrame& frame, std::error_code& ec) noexcept = 0;
   virtual bool doReceive(CanFrame& frame, std::error_code& ec) noexcept = 0;
+  /// Defaults: one doReceive / doSend per frame.
+  virtual std::size_t doReceiveBatch(std::span<CanFrame> frames, std::error_code& ec) noexcept;
+  virtual std::size_t doSendBatch(std::span<const CanFrame> frames, std::error_code& ec) noexcept;
 };
 
 }  // namespace mimetic::hal::can

@@ -11,6 +11,9 @@
 
 #include "mimetic/hal/can/can_channel.hpp"
 
+struct canfd_frame;  // <linux/can.h>
+struct mmsghdr;      // <sys/socket.h>
+
 namespace mimetic::hal::can {
 
 struct SocketCanConfig {
@@ -60,12 +63,19 @@ class SocketCanChannel final : public CanChannel {
   std::uint32_t kernelDrops() const noexcept { return drops_; }
   /// The socket descriptor, for poll()/epoll by the caller (-1 when closed).
   int nativeHandle() const noexcept { return fd_; }
+  int pollHandle() const noexcept override { return fd_; }
 
  private:
   bool doSend(const CanFrame& frame, std::error_code& ec) noexcept override;
   bool doReceive(CanFrame& frame, std::error_code& ec) noexcept override;
+  /// recvmmsg / sendmmsg: up to 32 frames per system call.
+  std::size_t doReceiveBatch(std::span<CanFrame> frames, std::error_code& ec) noexcept override;
+  std::size_t doSendBatch(std::span<const CanFrame> frames, std::error_code& ec) noexcept override;
   std::error_code openSocket(const SocketCanConfig& config, const char*& step);
   void refreshClockOffset(std::uint64_t monoNowNs) noexcept;
+  /// One received kernel frame into `frame` (false: a truncated or odd-sized message).
+  bool fromKernel(const canfd_frame& k, const mmsghdr& m, std::uint64_t monoNow,
+                  CanFrame& frame) noexcept;
 
   int fd_ = -1;
   int ifindex_ = 0;

@@ -111,6 +111,10 @@ class CspBus {
   void enable(std::uint64_t nowNs) noexcept;
   void disable(std::uint64_t nowNs) noexcept;
   void clearFaults() noexcept;
+  /// Starts the heartbeat consumer of every drive as if a heartbeat arrived at `nowNs`: the
+  /// boot consumed the drives' last heartbeats, and a drive that dies right after it must
+  /// still be caught.
+  void armHeartbeatConsumer(std::uint64_t nowNs) noexcept;
 
   /// Consumes one received frame if it belongs to this bus's CANopen traffic (true), else
   /// leaves it (false: the caller may route it elsewhere, e.g. to an F/T sensor).
@@ -148,6 +152,7 @@ class CspBus {
 
   can::CanChannel& channel_;
   std::vector<Drive> drives_;
+  std::vector<can::CanFrame> tx_;  // one cycle's frames, sized at construction
   std::array<std::int16_t, 128> driveOfNode_{};
   CspBusParams params_;
   BusCounters counters_;

@@ -199,6 +199,8 @@ class CalibrationReader {
  public:
   explicit CalibrationReader(std::uint8_t baseId) noexcept : baseId_(baseId) {}
   bool done() const noexcept { return step_ >= kSteps; }
+  /// The step under way, 0..8 (9 when done): serial, counts, units, then the six matrix rows.
+  unsigned step() const noexcept { return static_cast<unsigned>(step_); }
   CanFrame request() const noexcept;
   FrameStatus onFrame(const CanFrame& frame) noexcept;
   /// "read counts per unit", "read matrix row Tz", ... (static strings).
