@@ -209,37 +209,6 @@ ControlStatus MarkerController::update(const Eigen::Ref<const Eigen::Matrix3Xd>&
     }
   }
   if (springs == 0 && status == ControlStatus::Ok) status = ControlStatus::NoMarkers;
-  // The hand springs (sec. 5.2): J_h^T (delta F_h + (1 - delta) F_w, T_w). For markers rigidly
-  // on the hand sum J_i^T f_i = J_h^T (F_w, T_w), so this is (1 - delta) sum J_i^T f_i (above)
-  // plus J_h^T (delta F_h, delta T_w) (here): the paper's law, and continuous at delta = 0 even
-  // for markers of H on the forearm.
-  for (std::size_t side = 0; side < 2; ++side) {
-    if (!reshaped[side]) continue;
-    const double delta = std::min(hands[side].delta, 1.0);
-    Eigen::Vector3d pull = hands[side].target - hinge[side];
-    const double length = pull.norm();
-    if (length > params_.maxSpringExtension) pull *= params_.maxSpringExtension / length;
-    frameJacobian(model_, kin_, model_.hands[side].link, handJ_);
-    // Relative-velocity damping, critical for the hand's effective mass m = 3 / tr(J M^-1 J^T)
-    // along the spring (the linear rows of the hand Jacobian on the controlled columns).
-    Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
-    double mobility = 0.0;
-    for (Eigen::Index c = 0; c < n; ++c) {
-      const auto col = handJ_.col(columns_[static_cast<std::size_t>(c)]).head<3>();
-      velocity += col * nu_(c);
-      mobility += col.squaredNorm() / mass_(c);
-    }
-    const double k = handStiffness_[side];
-    const double d =
-        mobility > 0.0 ? 2.0 * params_.handSpringDampingRatio * std::sqrt(k * 3.0 / mobility) : 0.0;
-    Vector6d wrench;
-    wrench.head<3>() = delta * (k * pull + d * (hands[side].targetVelocity - velocity));
-    wrench.tail<3>() = delta * handTorque[side];
-    for (Eigen::Index c = 0; c < n; ++c) {
-      force_(c) += handJ_.col(columns_[static_cast<std::size_t>(c)]).dot(wrench);
-    }
-  }
-
   // Hardware-limit repulsion (Hunt-Crossley) on the joints.
   for (int c = 0; c < upper_; ++c) {
     const int j = columns_[static_cast<std::size_t>(c)];
@@ -251,9 +220,73 @@ ControlStatus MarkerController::update(const Eigen::Ref<const Eigen::Matrix3Xd>&
   const Eigen::Vector3d w = nu_.segment<3>(upper_ + 3);
   force_.segment<3>(upper_) -= mass_(upper_) * w.cross(v);
 
-  // Semi-implicit Euler of eq. 2, then the velocity bounds.
+  // Semi-implicit Euler of eq. 2 for everything above, linearly implicit in the limit
+  // repulsions (diagonal: (m + dt d + dt^2 s) dnu = dt (f - dt s nu), with s and d the local
+  // stiffness and damping of JointLimitRepulsion::local), so a joint pressed into its limit
+  // zone settles instead of ringing. `effective` is that diagonal.
+  ControlVector effective = mass_;
+  ControlVector rate = force_;
+  for (int c = 0; c < upper_; ++c) {
+    const JointLimitRepulsion::Local l = limits_[static_cast<std::size_t>(c)].local(
+        state_.q[columns_[static_cast<std::size_t>(c)]], nu_(c));
+    effective(c) += dt * l.damping + dt * dt * l.stiffness;
+    rate(c) -= dt * l.stiffness * nu_(c);
+  }
+  nu_ += dt * rate.cwiseQuotient(effective);
+
+  // The hand springs (sec. 5.2): J_h^T (delta F_h + (1 - delta) F_w, T_w). For markers rigidly
+  // on the hand sum J_i^T f_i = J_h^T (F_w, T_w), so this is (1 - delta) sum J_i^T f_i (above)
+  // plus J_h^T (delta F_h, delta T_w) (here): the paper's law, and continuous at delta = 0 even
+  // for markers of H on the forearm. The torque is marker-spring force like the rest, explicit.
+  // The force F_h is integrated implicitly (backward Euler, the hand's velocity u and its
+  // displacement dt u at the end of the tick): with the hand spring several times the hand
+  // markers' stiffness, the explicit step is unstable along the hand's lightest direction (the
+  // eigenvalues of J M^-1 J^T spread widely), and the arm flipped between its velocity bounds
+  // every tick, holding the palm 1-3 cm short of the partner's. Implicitly it is stable for any
+  // stiffness: with A = J M^-1 J^T (3 x 3, linear rows of the hand Jacobian),
+  //   u = (I + dt c A)^-1 (J nu* + dt A b),  F = b - c u,  nu = nu* + dt M^-1 J^T F,
+  // b = delta (k pull + d v_target), c = delta (d + dt k), nu* the velocity after the rest and
+  // M the effective diagonal above.
+  for (std::size_t side = 0; side < 2; ++side) {
+    if (!reshaped[side]) continue;
+    const double delta = std::min(hands[side].delta, 1.0);
+    Eigen::Vector3d pull = hands[side].target - hinge[side];
+    const double length = pull.norm();
+    if (length > params_.maxSpringExtension) pull *= params_.maxSpringExtension / length;
+    frameJacobian(model_, kin_, model_.hands[side].link, handJ_);
+    const Eigen::Vector3d torque = delta * handTorque[side];
+    for (Eigen::Index c = 0; c < n; ++c) {
+      const double g = handJ_.col(columns_[static_cast<std::size_t>(c)]).tail<3>().dot(torque);
+      force_(c) += g;
+      nu_(c) += dt * g / effective(c);
+    }
+    // Relative-velocity damping, critical for the hand's effective mass m = 3 / tr(J M^-1 J^T)
+    // along the spring (the linear rows of the hand Jacobian on the controlled columns).
+    Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    for (Eigen::Index c = 0; c < n; ++c) {
+      const Eigen::Vector3d col = handJ_.col(columns_[static_cast<std::size_t>(c)]).head<3>();
+      velocity += col * nu_(c);
+      A.noalias() += (col / effective(c)) * col.transpose();
+    }
+    const double mobility = A.trace();
+    const double k = handStiffness_[side];
+    const double d =
+        mobility > 0.0 ? 2.0 * params_.handSpringDampingRatio * std::sqrt(k * 3.0 / mobility) : 0.0;
+    const Eigen::Vector3d b = delta * (k * pull + d * hands[side].targetVelocity);
+    const double c = delta * (d + dt * k);
+    const Eigen::Vector3d u =
+        (Eigen::Matrix3d::Identity() + dt * c * A).partialPivLu().solve(velocity + dt * A * b);
+    const Eigen::Vector3d F = b - c * u;
+    for (Eigen::Index col = 0; col < n; ++col) {
+      const double g = handJ_.col(columns_[static_cast<std::size_t>(col)]).head<3>().dot(F);
+      force_(col) += g;
+      nu_(col) += dt * g / effective(col);
+    }
+  }
+
+  // The velocity bounds.
   bool limited = false;
-  nu_ += dt * force_.cwiseQuotient(mass_);
   for (int c = 0; c < upper_; ++c) {
     const double lim = velocityLimit_[static_cast<std::size_t>(c)];
     if (std::abs(nu_(c)) > lim) {
@@ -270,6 +303,55 @@ ControlStatus MarkerController::update(const Eigen::Ref<const Eigen::Matrix3Xd>&
       limited = true;
     }
   }
+  // The approach guard: a one-sided bound on the hand's closing speed on the partner's hand,
+  // n^T (J nu - v_partner) <= guardGain (d - stopDistance), n towards the partner's hand,
+  // enforced by the least change of the joint rates in the metric of the effective M (an
+  // impulse along J^T n on the upper-body joints; the base is the balancer's and does not
+  // dodge). Joints at their velocity bound take no part, and the projection is repeated
+  // (kGuardPasses) so the others make up for them. Beyond the paper, for contact safety: the
+  // hand spring alone brings the hand in at whatever speed its gap asks, and during release
+  // the partner's hand may sweep into the robot's (measured: up to 108 N against the 2000 N/m
+  // palm without the guard).
+  for (std::size_t side = 0; side < std::min<std::size_t>(2, hands.size()); ++side) {
+    const HandSpringCommand& h = hands[side];
+    if (!h.guard || !h.partner.allFinite() || !h.partnerVelocity.allFinite()) continue;
+    const Eigen::Vector3d hand = kin_.linkPose[static_cast<std::size_t>(model_.hands[side].link)].p;
+    const Eigen::Vector3d gap = h.partner - hand;
+    const double d = gap.norm();
+    if (d > params_.guardRange || d < 1e-9) continue;
+    const Eigen::Vector3d towards = gap / d;
+    frameJacobian(model_, kin_, model_.hands[side].link, handJ_);
+    const double allowed = params_.guardGain * (d - h.stopDistance);
+    // Measured over 2 x 200 trials: one pass lets 31.5 N through where two hold it to 12.5 N;
+    // more than two change nothing. Three for the margin.
+    constexpr int kGuardPasses = 3;
+    for (int pass = 0; pass < kGuardPasses; ++pass) {
+      double closing = -towards.dot(h.partnerVelocity), metric = 0.0;
+      for (Eigen::Index c = 0; c < n; ++c) {
+        const double jn = towards.dot(handJ_.col(columns_[static_cast<std::size_t>(c)]).head<3>());
+        closing += jn * nu_(c);
+        // A joint at its bound can only help by slowing down: it takes part if the
+        // correction (-jn) turns it back from the bound.
+        const bool free =
+            c < upper_ &&
+            (std::abs(nu_(c)) < velocityLimit_[static_cast<std::size_t>(c)] || nu_(c) * jn > 0.0);
+        if (free) metric += jn * jn / effective(c);
+      }
+      if (closing <= allowed + 1e-9 || metric <= 0.0) break;
+      const double impulse = (allowed - closing) / metric;  // [N s] along the normal
+      for (Eigen::Index c = 0; c < upper_; ++c) {
+        const double jn = towards.dot(handJ_.col(columns_[static_cast<std::size_t>(c)]).head<3>());
+        const bool free =
+            std::abs(nu_(c)) < velocityLimit_[static_cast<std::size_t>(c)] || nu_(c) * jn > 0.0;
+        if (!free) continue;
+        const double before = nu_(c);
+        const double lim = velocityLimit_[static_cast<std::size_t>(c)];
+        nu_(c) = std::clamp(nu_(c) + impulse * jn / effective(c), -lim, lim);
+        force_(c) += effective(c) * (nu_(c) - before) / dt;
+      }
+    }
+  }
+
   for (int c = 0; c < upper_; ++c) {
     const int j = columns_[static_cast<std::size_t>(c)];
     double q = state_.q[j] + dt * nu_(c);

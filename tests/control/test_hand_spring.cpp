@@ -3,8 +3,10 @@
 // delta -> 1 while the other markers keep the pose), smooth activation, no allocation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 
 #include "alloc_guard.hpp"
 #include "mimetic/control/marker_controller.hpp"
@@ -135,6 +137,122 @@ TEST(HandSpring, GradualActivationHasNoJump) {
   EXPECT_LT(gradual, 0.5 * abrupt);
 }
 
+// A hand spring many times stiffer than the hand's markers, pulling the hand towards a partner
+// out of reach: the arm stretches into its joint-limit zones and must settle there. Integrated
+// explicitly, the hand spring and the limit repulsion both rang at the Nyquist rate (joints
+// flipping between their velocity bounds every tick, the hand held 1-3 cm short of the
+// partner's); the implicit hand spring and the linearly implicit repulsion settle.
+TEST(HandSpring, StiffHandSpringIntoTheJointLimitsSettles) {
+  const RobotModel& m = robot();
+  const Scene s = homeScene();
+  MarkerControllerParams p;
+  p.handSpringStiffness = 200000.0;
+  for (const Eigen::Vector3d& offset :
+       {Eigen::Vector3d(0.08, -0.04, 0.06), Eigen::Vector3d(0.45, -0.10, 0.55)}) {
+    MarkerController c(m, p);
+    c.reset(m.home, s.base);
+    std::array<HandSpringCommand, 2> hands{};
+    hands[0] = {1.0, s.rightHand + offset, Eigen::Vector3d::Zero(), true};
+    double worstRate = 0.0;
+    int limited = 0;
+    for (int k = 0; k < 1500; ++k) {
+      const ControlStatus st = c.update(s.targets, s.visible, kDt, hands);
+      if (k < 1250) continue;  // the last 0.5 s: settled
+      limited += st == ControlStatus::VelocityLimited ? 1 : 0;
+      worstRate = std::max(worstRate, c.state().qdot.cwiseAbs().maxCoeff());
+    }
+    const double gap = (rightHinge(c) - (s.rightHand + offset)).norm();
+    std::printf(
+        "hand spring 200 kN/m, partner %.2f m away: settled %.1f mm from it, worst "
+        "joint rate %.4f rad/s, %d velocity-limited ticks\n",
+        offset.norm(), 1e3 * gap, worstRate, limited);
+    EXPECT_EQ(limited, 0);
+    EXPECT_LT(worstRate, 0.05);
+    if (offset.norm() < 0.2) {
+      EXPECT_LT(gap, 0.003);  // within reach: it gets there
+    }
+  }
+}
+
+// The approach guard: the hand spring pulls the hand onto the partner's palm point; with the
+// guard the hand closes no faster than guardGain (d - stop) and stops at the stop distance,
+// without it the hand runs into the palm.
+TEST(HandSpring, ApproachGuardBoundsTheClosingSpeed) {
+  const RobotModel& m = robot();
+  const Scene s = homeScene();
+  const Eigen::Vector3d partner = s.rightHand + Eigen::Vector3d(0.12, -0.04, 0.08);
+  const double stop = 0.03;
+  MarkerControllerParams p;
+  p.handSpringStiffness = 48000.0;
+  for (bool guard : {true, false}) {
+    MarkerController c(m, p);
+    c.reset(m.home, s.base);
+    double closest = 1e9, worstExcess = -1e9, previous = (s.rightHand - partner).norm();
+    for (int k = 0; k < 1000; ++k) {
+      std::array<HandSpringCommand, 2> hands{};
+      hands[0] = {1.0, partner, Eigen::Vector3d::Zero(), true};
+      hands[0].guard = guard;
+      hands[0].partner = partner;
+      hands[0].stopDistance = stop;
+      const double d = (rightHinge(c) - partner).norm();
+      c.update(s.targets, s.visible, kDt, hands);
+      const double now = (rightHinge(c) - partner).norm();
+      if (k > 0 && d < p.guardRange) {
+        worstExcess = std::max(worstExcess, (previous - now) / kDt - p.guardGain * (d - stop));
+      }
+      previous = now;
+      closest = std::min(closest, now);
+    }
+    std::printf(
+        "guard %s: closest %.1f mm (stop %.0f mm), closing speed above the bound by "
+        "at most %.3f m/s\n",
+        guard ? "on" : "off", 1e3 * closest, 1e3 * stop, worstExcess);
+    if (guard) {
+      EXPECT_GT(closest, stop - 0.001);
+      EXPECT_LT(closest, stop + 0.002);  // it does get there
+      // The bound holds to first order (the hand moves on an arc within a tick): measured
+      // 0.027 m/s at most.
+      EXPECT_LT(worstExcess, 0.05);
+    } else {
+      EXPECT_LT(closest, stop - 0.02);  // the spring alone pulls the hand into the palm
+    }
+  }
+}
+
+// The guard also keeps the hand from being run into: with no hand spring (delta = 0) a
+// partner's hand sweeping at 1 m/s through where the robot's hand is makes the robot's hand
+// give way, so the two stay about the stop distance apart.
+TEST(HandSpring, ApproachGuardBacksAwayFromAPartnerMovingIn) {
+  const RobotModel& m = robot();
+  const Scene s = homeScene();
+  const Eigen::Vector3d velocity(-1.0, 0.0, 0.0);
+  const double stop = 0.05;
+  for (bool guard : {true, false}) {
+    MarkerController c(m, {});
+    c.reset(m.home, s.base);
+    double closest = 1e9;
+    for (int k = 0; k < 200; ++k) {  // 0.4 s: from 0.15 m in front to 0.25 m through
+      const Eigen::Vector3d partner =
+          s.rightHand + Eigen::Vector3d(0.15, 0, 0) + k * kDt * velocity;
+      std::array<HandSpringCommand, 2> hands{};
+      hands[0].valid = true;
+      hands[0].guard = guard;
+      hands[0].partner = partner;
+      hands[0].partnerVelocity = velocity;
+      hands[0].stopDistance = stop;
+      c.update(s.targets, s.visible, kDt, hands);
+      closest = std::min(closest, (rightHinge(c) - partner - kDt * velocity).norm());
+    }
+    std::printf("partner's hand sweeping in at 1 m/s, guard %s: closest %.1f mm (stop %.0f mm)\n",
+                guard ? "on" : "off", 1e3 * closest, 1e3 * stop);
+    if (guard) {
+      EXPECT_GT(closest, stop - 0.01);
+    } else {
+      EXPECT_LT(closest, 0.01);  // the markers hold the hand in its path
+    }
+  }
+}
+
 TEST(HandSpring, UpdateWithHandSpringsAllocatesNothing) {
   const RobotModel& m = robot();
   const Scene s = homeScene();
@@ -143,6 +261,12 @@ TEST(HandSpring, UpdateWithHandSpringsAllocatesNothing) {
   std::array<HandSpringCommand, 2> hands{};
   hands[0] = {0.6, s.rightHand + Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d::Zero(), true};
   hands[1] = {1.0, s.rightHand + Eigen::Vector3d(0.1, 0.4, 0), Eigen::Vector3d::Zero(), true};
+  for (HandSpringCommand& h : hands) {  // and the approach guard, active at 0.1 m
+    h.guard = true;
+    h.partner = h.target;
+    h.partnerVelocity = Eigen::Vector3d(-0.5, 0, 0);
+    h.stopDistance = 0.03;
+  }
   c.update(s.targets, s.visible, kDt, hands);
   test::AllocGuard g;
   for (int k = 0; k < 50; ++k) c.update(s.targets, s.visible, kDt, hands);

@@ -201,7 +201,12 @@ TEST(MarkerController, KeepsJointLimitsOnUnreachableTargets) {
       }
     }
   }
-  EXPECT_LT(worstPenetration, 0.0) << "a joint passed its hardware limit";
+  // Not past the limit: the hard stop holds what the repulsion cannot. Random targets 3 m away
+  // push some joints harder than k_l delta, so they reach the stop itself (the exact continuous
+  // behaviour: at a 0.5 ms step the explicit controller reached it for 5 of 6 seeds too; at
+  // 2 ms it stayed 4 cm inside only by ringing in the limit zone, which the linearly implicit
+  // repulsion no longer does).
+  EXPECT_LE(worstPenetration, 0.0) << "a joint passed its hardware limit";
   EXPECT_TRUE(c.state().q.allFinite());
 }
 
@@ -217,6 +222,25 @@ TEST(JointLimitRepulsion, IsContinuousAtTheActivationPoints) {
   // Hunt-Crossley damping d_l |x| qdot with d_l = 3/2 zeta k_l opposes the motion.
   EXPECT_NEAR(lim.torque(0.95, 1.0) - lim.torque(0.95, 0.0), -1.5 * 0.7 * 500.0 * 0.05, 1e-12);
   EXPECT_GT(lim.torque(-0.95, -1.0), lim.torque(-0.95, 0.0));
+}
+
+// The local stiffness and damping the controller's linearly implicit step uses: the derivatives
+// of tau_l (moving out of the limit the d_l qdot part of d tau/dq is left out), zero outside the
+// zone.
+TEST(JointLimitRepulsion, LocalStiffnessAndDampingAreItsDerivatives) {
+  JointLimitRepulsion lim{-1.0, 1.0, 0.1, 500.0, 0.7};
+  EXPECT_EQ(lim.local(0.5, 1.0).stiffness, 0.0);
+  EXPECT_EQ(lim.local(0.5, 1.0).damping, 0.0);
+  EXPECT_EQ(lim.local(0.9, 1.0).stiffness, 0.0);
+  const double h = 1e-6;
+  for (double q : {0.95, -0.97}) {
+    const double in = q > 0 ? 2.0 : -2.0;  // a rate into the limit
+    EXPECT_NEAR(lim.local(q, in).stiffness,
+                -(lim.torque(q + h, in) - lim.torque(q - h, in)) / (2 * h), 1e-3);
+    EXPECT_NEAR(lim.local(q, in).damping,
+                -(lim.torque(q, in + h) - lim.torque(q, in - h)) / (2 * h), 1e-3);
+    EXPECT_DOUBLE_EQ(lim.local(q, -in).stiffness, 500.0);  // moving out: k_l alone
+  }
 }
 
 TEST(MarkerController, HoldsPostureDampedWhenNoMarkerIsVisible) {

@@ -1,7 +1,8 @@
 // Contact establishment (sec. 5.2, sec. 6.4, Figs. 20-22) against a simulated partner: where the
 // motion was learned the hands meet; a partner standing 0.4 m away is never reached by plain
-// following (Fig. 20); over 200 randomized partners reshaping makes contact far more often than
-// following, with delta ramping smoothly and the joint rates within limits.
+// following (Fig. 20); over 200 randomized partners reshaping makes contact in >= 99 % of them
+// (following rarely does), below the contact-force limit in every one, with delta ramping
+// smoothly and the joint rates within limits.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -55,11 +56,35 @@ TEST(HighFive, FarPartnerIsMissedWithoutReshaping) {
   EXPECT_FALSE(plain.touched);
 }
 
+// The partner comes 11 cm closer and 11 cm lower than where the motion was learned and pulls its
+// hand away fast after the high five (trial 144 of the 200 below): its palm sweeps through the
+// robot's on the way down. Without the approach guard the palms collide at about 2 m/s; with it
+// the robot's hand gives way and the contact force stays below the limit.
+TEST(HighFive, ApproachGuardKeepsAPartnerSweepingThroughBelowTheForceLimit) {
+  HighFiveTrial t;
+  t.partnerOffset = Eigen::Vector3d(-0.110, 0.095, -0.114);
+  t.partnerSpeed = 1.117;
+  HighFiveSetup unguarded;
+  unguarded.approachGuard = false;
+  const HighFiveSession without(test::defaultRobot(), markerSet(), unguarded);
+  const HighFiveResult off = without.run(t);
+  const HighFiveResult on = session().run(t);
+  std::printf(
+      "partner sweeping through: peak force %.1f N without the guard, %.1f N with it "
+      "(limit %.0f N); touched %s\n",
+      off.peakForce, on.peakForce, session().setup().forceLimit, on.touched ? "yes" : "no");
+  EXPECT_FALSE(off.withinForceLimit);
+  EXPECT_TRUE(on.withinForceLimit);
+  EXPECT_TRUE(on.touched);
+}
+
 // 200 trials, the partner moved by +-15 cm per axis and its timing changed by +-20 %: the same
-// trials with and without reshaping. Measured: palms touch in 162 with reshaping against 15
-// without, peak force below 50 N in 190. The issue's targets (>= 99 % touching, < 50 N in every
-// trial) are not reached yet; asserted are bounds a regression would break: at least 3/4 touch,
-// at least 90 % stay below 50 N, delta ramps without switching, rates within the limits.
+// trials with and without reshaping. The issue's bars: with reshaping the palms touch in >= 99 %
+// of the trials, the peak contact force stays below the configured limit (50 N) in every trial,
+// delta ramps without switching and the commanded joint rates stay within their limits.
+// Measured: touched 200 with reshaping, 15 without; peak force 3.2 to 12.5 N (median 6.8 N);
+// wrist markers <= 0.16 m apart in 172 (the others touch with the arm stretched, where the
+// forearm marker lies behind the palm: up to 0.184 m at 38 mm between the palm points).
 TEST(HighFive, ReshapingMakesContactFarMoreOftenThanFollowing) {
 #if defined(__SANITIZE_ADDRESS__)
   // 400 whole sessions take minutes unoptimized under ASan; the tests above run the same code
@@ -69,8 +94,9 @@ TEST(HighFive, ReshapingMakesContactFarMoreOftenThanFollowing) {
   std::mt19937 rng(2010);
   std::uniform_real_distribution<double> offset(-0.15, 0.15), speed(0.8, 1.2);
   int touched = 0, touchedPlain = 0, closeWrists = 0, gentle = 0;
-  std::vector<double> forces;
+  std::vector<double> forces, wrists, palms;
   double worstVelocity = 0.0, worstDeltaStep = 0.0;
+  const double limit = session().setup().forceLimit;
   const int trials = 200;
   for (int k = 0; k < trials; ++k) {
     HighFiveTrial t;
@@ -80,24 +106,36 @@ TEST(HighFive, ReshapingMakesContactFarMoreOftenThanFollowing) {
     t.reshape = false;
     const HighFiveResult plain = session().run(t);
     ASSERT_TRUE(r.finite) << "trial " << k;
+    EXPECT_TRUE(r.touched) << "trial " << k << ": closest palms " << r.closestPalmDistance << " m";
+    EXPECT_TRUE(r.withinForceLimit) << "trial " << k << ": peak force " << r.peakForce << " N";
+    EXPECT_EQ(r.withinForceLimit, r.peakForce < limit);
     touched += r.touched ? 1 : 0;
     touchedPlain += plain.touched ? 1 : 0;
     closeWrists += r.closestWristDistance <= 0.16 ? 1 : 0;
-    gentle += r.peakForce < 50.0 ? 1 : 0;
+    gentle += r.peakForce < limit ? 1 : 0;
     forces.push_back(r.peakForce);
+    wrists.push_back(r.closestWristDistance);
+    palms.push_back(r.closestPalmDistance);
     worstVelocity = std::max(worstVelocity, r.worstVelocityRatio);
     worstDeltaStep = std::max(worstDeltaStep, r.maxDeltaStep);
   }
   std::sort(forces.begin(), forces.end());
+  std::sort(wrists.begin(), wrists.end());
+  std::sort(palms.begin(), palms.end());
+  const auto at = [](const std::vector<double>& v, double f) {
+    return v[static_cast<std::size_t>(f * static_cast<double>(v.size() - 1))];
+  };
   std::printf(
       "200 trials (+-15 cm, +-20 %% timing): palms touched %d with reshaping, %d without; "
-      "wrists <= 0.16 m %d; peak force < 50 N in %d (median %.1f N, max %.1f N); worst "
+      "closest palms max %.3f m; closest wrists min %.3f / median %.3f / max %.3f m, <= 0.16 m "
+      "in %d; peak force < %.0f N in %d (min %.1f, median %.1f, p95 %.1f, max %.1f N); worst "
       "|qc_dot|/limit %.2f; largest delta step per tick %.4f\n",
-      touched, touchedPlain, closeWrists, gentle, forces[forces.size() / 2], forces.back(),
+      touched, touchedPlain, palms.back(), wrists.front(), at(wrists, 0.5), wrists.back(),
+      closeWrists, limit, gentle, forces.front(), at(forces, 0.5), at(forces, 0.95), forces.back(),
       worstVelocity, worstDeltaStep);
+  EXPECT_GE(touched, trials * 99 / 100);  // the issue: >= 99 %
+  EXPECT_EQ(gentle, trials);              // below the limit in every trial
   EXPECT_GE(touched, touchedPlain + trials / 2);
-  EXPECT_GE(touched, 3 * trials / 4);
-  EXPECT_GE(gentle, 9 * trials / 10);
   EXPECT_LE(worstVelocity, 1.0 + 1e-9);
   EXPECT_LT(worstDeltaStep, 0.05);  // delta ramps over several ticks: no switch
 }

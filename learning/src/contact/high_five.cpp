@@ -220,12 +220,27 @@ HighFiveResult HighFiveSession::run(const HighFiveTrial& trial) const {
     std::array<HandSpringCommand, 2> hands{};
     hands[0].delta = delta;
     hands[0].valid = withPartner;
-    if (withPartner && delta > 0.0) {
+    Eigen::Vector3d partnerVelocity = Eigen::Vector3d::Zero();
+    if (withPartner) {
       const double h = 0.005;  // [s] the partner's palm velocity, central difference
-      const Eigen::Vector3d partnerVelocity = trial.partnerSpeed *
-                                              (palmAt(partner_, set_, partnerTime + h, true) -
-                                               palmAt(partner_, set_, partnerTime - h, true)) /
-                                              (2.0 * h);
+      partnerVelocity = trial.partnerSpeed *
+                        (palmAt(partner_, set_, partnerTime + h, true) -
+                         palmAt(partner_, set_, partnerTime - h, true)) /
+                        (2.0 * h);
+    }
+    if (withPartner && trial.reshape && setup_.approachGuard) {
+      // The approach guard of the marker controller: the hand closes on the partner's palm no
+      // faster than the guard gain times the distance left to the stop distance, which is the
+      // goal's (preload into the palm) while delta = 1 and `releaseClearance` outside the
+      // palm when delta = 0, so the hand also backs away from a partner's hand that sweeps
+      // into it when the contact is over.
+      hands[0].guard = true;
+      hands[0].partner = partnerPalm;
+      hands[0].partnerVelocity = partnerVelocity;
+      hands[0].stopDistance =
+          setup_.contactRadius - delta * setup_.preload + (1.0 - delta) * setup_.releaseClearance;
+    }
+    if (withPartner && delta > 0.0) {
       // The goal: the robot's palm pressed `preload` into the partner's, from the side the robot's
       // hand (q_c) was on when the spring engaged. Fixed for the approach, so the spring never
       // pulls the hand around or through the partner's palm.
@@ -288,6 +303,7 @@ HighFiveResult HighFiveSession::run(const HighFiveTrial& trial) const {
     out.closestWristDistance = std::min(out.closestWristDistance, wrist);
     out.closestPalmDistance = std::min(out.closestPalmDistance, distance);
     out.peakForce = std::max(out.peakForce, force.norm());
+    out.withinForceLimit = out.peakForce < setup_.forceLimit;
     out.maxDelta = std::max(out.maxDelta, delta);
     out.maxDeltaStep = std::max(out.maxDeltaStep, std::abs(delta - previousDelta));
     previousDelta = delta;

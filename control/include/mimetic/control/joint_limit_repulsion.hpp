@@ -7,6 +7,8 @@
 // Both the spring and the damping term vanish at the activation points, so tau_l is
 // continuous in q — unlike a damper switched on at the boundary. Real-time safe.
 
+#include <algorithm>
+
 namespace mimetic {
 
 struct JointLimitRepulsion {
@@ -30,6 +32,23 @@ struct JointLimitRepulsion {
       return stiffness * x - dl * x * qdot;
     }
     return 0.0;
+  }
+
+  /// The local stiffness -d tau_l/dq = k_l + d_l qdot_in (qdot_in the rate into the limit;
+  /// moving out, only k_l is taken, so it never softens) and damping -d tau_l/d qdot = d_l x at
+  /// (q, qdot), zero outside the zone: for a linearly implicit step. k_l is many times the
+  /// marker stiffness (25 K_ii), so with M_ii = K_ii / w^2 the explicit step rings at the
+  /// Nyquist rate inside the zone (measured: wrists flipping between their velocity bounds
+  /// each tick while the hand spring pressed them into a limit).
+  struct Local {
+    double stiffness = 0.0;  ///< [Nm/rad]
+    double damping = 0.0;    ///< [Nms/rad]
+  };
+  Local local(double q, double qdot) const noexcept {
+    const double dl = 1.5 * zeta * stiffness;
+    if (q > upper - delta) return {stiffness + dl * std::max(0.0, qdot), dl * (q - upper + delta)};
+    if (q < lower + delta) return {stiffness + dl * std::max(0.0, -qdot), dl * (lower + delta - q)};
+    return {};
   }
 };
 

@@ -48,6 +48,15 @@ struct MarkerControllerParams {
   /// hand (ratio of critical, for the hand's effective mass in the simulated dynamics), so the
   /// hands meet at matched speed instead of colliding. 0 turns it off.
   double handSpringDampingRatio = 1.0;
+  /// [1/s] the approach guard (HandSpringCommand::guard): the hand's closing speed on the
+  /// partner's hand is bounded by this times the distance left to the stop distance. 15 1/s:
+  /// palms with a 4 cm contact radius and the stop 1 cm inside it meet at 0.15 m/s. Measured
+  /// over 3 x 200 randomized high fives (test_high_five): 10, 15 and 30 1/s all touch in
+  /// 600 of 600, with median peak forces 6.0, 6.8 and 6.9 N and maxima 37, 32.5 and 25 N.
+  double guardGain = 15.0;
+  /// [m] beyond this distance from the partner's hand the guard is silent (its bound would
+  /// exceed any hand speed: 15 1/s x 0.2 m = 3 m/s).
+  double guardRange = 0.2;
 };
 
 /// The weight delta_k of the hand spring (sec. 5.2) from the expected distance d_r,k between
@@ -61,6 +70,14 @@ struct HandSpringCommand {
   Eigen::Vector3d target = Eigen::Vector3d::Zero();          ///< the partner's hand, world [m]
   Eigen::Vector3d targetVelocity = Eigen::Vector3d::Zero();  ///< its velocity [m/s]
   bool valid = false;  ///< the target was measured; otherwise the hand follows its markers
+  /// Beyond the paper, the approach guard (MarkerControllerParams::guardGain): when set, the
+  /// hand closes on `partner` (the partner's hand, world [m], moving at `partnerVelocity`
+  /// [m/s]) no faster than guardGain * (distance - stopDistance), whatever delta: so it meets
+  /// the partner's hand slowly and backs away from it rather than run into it.
+  bool guard = false;
+  Eigen::Vector3d partner = Eigen::Vector3d::Zero();
+  Eigen::Vector3d partnerVelocity = Eigen::Vector3d::Zero();
+  double stopDistance = 0.0;  ///< [m] hand-to-partner distance at which closing must stop
 };
 
 enum class ControlStatus : std::uint8_t {
