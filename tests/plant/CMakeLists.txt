@@ -7,5 +7,6 @@ mimetic_add_test(test_plant unit
   test_ft_sensor_emulator.cpp
   test_plant.cpp
   test_plant_command.cpp
+  test_hand_contact.cpp
 )
 target_link_libraries(test_plant PRIVATE mimetic::plant)

@@ -62,7 +62,10 @@ TEST(PlantCommandParser, EveryMalformedCommandHasItsError) {
   const Bad cases[] = {
       {"",
        "empty command (commands: fault, heartbeat, sdo-abort, saturate, ft-status, wrench, "
-       "silence, status, quit)"},
+       "contact, silence, status, quit)"},
+      {"contact right 0 0", "contact: expected 'contact WRIST X Y Z RADIUS STIFFNESS' or "},
+      {"contact right 0 0 1 0.1 -5", "contact: STIFFNESS must be > 0 N/m"},
+      {"contact right 0 0 one 0.1 5", "contact: Z 'one'"},
       {"   \n", "empty command"},
       {"fualt j 1", "unknown command 'fualt' (commands: fault,"},
       {"fault j", "fault: expected 'fault JOINT CODE', got 1 argument"},

@@ -11,10 +11,11 @@ add_library(mimetic_plant STATIC
   src/plant.cpp
   src/plant_command.cpp
   src/control_socket.cpp
+  src/hand_contact.cpp
 )
 add_library(mimetic::plant ALIAS mimetic_plant)
 target_include_directories(mimetic_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mimetic_plant PUBLIC mimetic::hal PRIVATE mimetic_warnings)
+target_link_libraries(mimetic_plant PUBLIC mimetic::hal mimetic::control PRIVATE mimetic_warnings)
 
 add_executable(mimetic-plant main.cpp)
 target_link_libraries(mimetic-plant PRIVATE mimetic::plant mimetic::model_loader CLI11::CLI11

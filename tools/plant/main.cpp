@@ -87,6 +87,7 @@ int run(const std::string& configPath, const std::string& robotPath, const std::
   const hal::bus::CanConfig config = hal::bus::loadCanConfig(configPath, robot ? &*robot : nullptr);
 
   plant::PlantOptions options;
+  options.robot = robot ? &*robot : nullptr;  // the wrist sensors feel the hands' weight, contacts
   if (robot) {
     for (const auto& d : config.drives) {
       const int q = robot->coordinateIndex(d.joint);

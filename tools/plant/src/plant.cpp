@@ -5,11 +5,13 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <system_error>
 
 #include "mimetic/hal/canopen/cia402.hpp"
+#include "mimetic/plant/hand_contact.hpp"
 
 namespace mimetic::plant {
 
@@ -77,6 +79,17 @@ struct Plant::SensorSlot {
   std::string wrist;
   std::size_t bus;
   FtSensorEmulator sensor;
+  Wrench injected{};                   // setSensorWrench: added to the modelled load
+  std::optional<ContactBody> contact;  // with a robot: the body this hand may press into
+  double depth = 0.0;                  // the palm's last penetration [m]
+};
+
+/// With a robot: the joint angles from the drives and the hands' modelled load.
+struct Plant::Model {
+  const RobotModel& robot;
+  HandContact contact;
+  Eigen::VectorXd q;                   // indexed like the robot's q; undriven joints at home
+  std::vector<int> coordinateOfDrive;  // -1: the drive's joint is not a robot coordinate
 };
 
 std::string unknownNameMessage(const std::string& what, const std::string& name,
@@ -146,12 +159,64 @@ Plant::Plant(const hal::bus::CanConfig& config, const ChannelFactory& factory,
     FtSensorParams p;
     p.baseId = s.baseId;
     const std::size_t bus = busIndex(s.bus);
-    sensors_.push_back(std::make_unique<SensorSlot>(SensorSlot{s.wrist, bus, FtSensorEmulator(p)}));
+    sensors_.push_back(
+        std::make_unique<SensorSlot>(SensorSlot{s.wrist, bus, FtSensorEmulator(p), {}, {}, 0.0}));
     buses_[bus]->sensors.push_back(sensors_.size() - 1);
+  }
+  if (options.robot != nullptr) {
+    model_ = std::make_unique<Model>(
+        Model{*options.robot, HandContact(*options.robot), options.robot->home, {}});
+    if (model_->q.size() != options.robot->nq())
+      model_->q = Eigen::VectorXd::Zero(options.robot->nq());
+    for (const auto& d : drives_) {
+      model_->coordinateOfDrive.push_back(options.robot->coordinateIndex(d->joint));
+    }
+    for (const auto& s : sensors_) {
+      if (s->wrist != "right" && s->wrist != "left") {
+        throw std::invalid_argument("sensor wrist '" + s->wrist + "': right or left");
+      }
+    }
+    updateModel();
   }
 }
 
 Plant::~Plant() = default;
+
+void Plant::updateModel() noexcept {
+  if (!model_) return;
+  for (std::size_t d = 0; d < drives_.size(); ++d) {
+    const int c = model_->coordinateOfDrive[d];
+    if (c >= 0) model_->q[c] = drives_[d]->drive.positionRad();
+  }
+  for (const auto& s : sensors_) {
+    const Side side = s->wrist == "right" ? Side::Right : Side::Left;
+    Wrench w = model_->contact.sensorWrench(side, model_->q, s->contact, &s->depth);
+    for (std::size_t i = 0; i < w.size(); ++i) w[i] += s->injected[i];
+    s->sensor.setWrench(w);
+  }
+}
+
+void Plant::setContactBody(const std::string& wrist, const std::optional<ContactBody>& body) {
+  SensorSlot& slot = *sensors_[sensorIndex(wrist)];
+  if (!model_) {
+    throw std::invalid_argument("a contact body needs the robot: start mimetic-plant with --robot");
+  }
+  if (body && (!(body->radius > 0.0) || !(body->stiffness > 0.0) || !body->center.allFinite())) {
+    throw std::invalid_argument("contact body: finite centre, radius > 0 m, stiffness > 0 N/m");
+  }
+  slot.contact = body;
+  updateModel();
+}
+
+double Plant::contactDepth(const std::string& wrist) const {
+  return sensors_[sensorIndex(wrist)]->depth;
+}
+
+const Eigen::Vector3d* Plant::palm(const std::string& wrist) const {
+  if (!model_) return nullptr;
+  return &model_->contact.palm(sensors_[sensorIndex(wrist)]->wrist == "right" ? Side::Right
+                                                                              : Side::Left);
+}
 
 void Plant::poll(std::uint64_t nowNs) noexcept {
   for (std::size_t b = 0; b < buses_.size(); ++b) receiveBus(b, nowNs);
@@ -184,6 +249,7 @@ void Plant::receiveBus(std::size_t index, std::uint64_t nowNs) noexcept {
 }
 
 void Plant::runTimers(std::uint64_t nowNs) noexcept {
+  updateModel();  // the sensors feel the hands where the drives have moved them
   for (const auto& busPtr : buses_) {
     Bus& bus = *busPtr;
     for (std::size_t d : bus.drives) drives_[d]->drive.poll(nowNs, bus);
@@ -282,7 +348,10 @@ void Plant::setSensorWrench(const std::string& wrist, const Wrench& wrench) {
   for (double v : wrench) {
     if (!std::isfinite(v)) throw std::invalid_argument("wrench components must be finite");
   }
-  sensor(wrist).setWrench(wrench);
+  SensorSlot& slot = *sensors_[sensorIndex(wrist)];
+  slot.injected = wrench;
+  slot.sensor.setWrench(wrench);
+  updateModel();  // with a robot: the injected wrench adds to the modelled load
 }
 
 void Plant::setBusSilent(const std::string& bus, bool silent) {

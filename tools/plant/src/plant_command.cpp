@@ -11,7 +11,7 @@ namespace mimetic::plant {
 namespace {
 
 constexpr const char* kCommandList =
-    "fault, heartbeat, sdo-abort, saturate, ft-status, wrench, silence, status, quit";
+    "fault, heartbeat, sdo-abort, saturate, ft-status, wrench, contact, silence, status, quit";
 
 std::vector<std::string_view> split(std::string_view line) {
   std::vector<std::string_view> words;
@@ -130,6 +130,24 @@ PlantCommand parsePlantCommand(std::string_view line) {
     c.target = w[1];
     static constexpr const char* kAxes[6] = {"FX", "FY", "FZ", "TX", "TY", "TZ"};
     for (std::size_t i = 0; i < 6; ++i) c.wrench[i] = parseReal(name, kAxes[i], w[i + 2]);
+  } else if (name == "contact") {
+    // contact WRIST off | contact WRIST X Y Z RADIUS STIFFNESS
+    if (w.size() == 3 && w[2] == "off") {
+      c.kind = PlantCommand::Kind::Contact;
+      c.target = w[1];
+      c.on = false;
+    } else {
+      expectArguments(w, 6, "contact WRIST X Y Z RADIUS STIFFNESS' or 'contact WRIST off");
+      c.kind = PlantCommand::Kind::Contact;
+      c.target = w[1];
+      c.on = true;
+      c.contact.center = {parseReal(name, "X", w[2]), parseReal(name, "Y", w[3]),
+                          parseReal(name, "Z", w[4])};
+      c.contact.radius = parseReal(name, "RADIUS", w[5]);
+      c.contact.stiffness = parseReal(name, "STIFFNESS", w[6]);
+      if (!(c.contact.radius > 0.0)) fail(name, "RADIUS must be > 0 m");
+      if (!(c.contact.stiffness > 0.0)) fail(name, "STIFFNESS must be > 0 N/m");
+    }
   } else if (name == "silence") {
     expectArguments(w, 2, "silence BUS on|off");
     c.kind = PlantCommand::Kind::Silence;
@@ -173,6 +191,9 @@ std::string executePlantCommand(Plant& plant, const PlantCommand& c) {
       break;
     case PlantCommand::Kind::Silence:
       plant.setBusSilent(c.target, c.on);
+      break;
+    case PlantCommand::Kind::Contact:
+      plant.setContactBody(c.target, c.on ? std::optional<ContactBody>(c.contact) : std::nullopt);
       break;
     case PlantCommand::Kind::Status:
       return "ok\n" + plant.status();

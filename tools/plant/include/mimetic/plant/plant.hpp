@@ -16,6 +16,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,7 @@
 #include "mimetic/hal/can/can_channel.hpp"
 #include "mimetic/plant/drive_emulator.hpp"
 #include "mimetic/plant/ft_sensor_emulator.hpp"
+#include "mimetic/plant/hand_contact.hpp"
 
 namespace mimetic::plant {
 
@@ -39,6 +41,10 @@ struct PlantOptions {
   std::map<std::string, double> maxVelocityRadPerS;
   /// Frames taken from one channel per poll() at most (the rest waits for the next poll).
   std::size_t maxFramesPerPoll = 4096;
+  /// The robot (must outlive the plant), or none. With it the wrist sensors feel the hand's
+  /// weight and the contact bodies of setContactBody (hand_contact.hpp), on top of any
+  /// injected wrench; joints without a drive stay at the robot's home posture.
+  const RobotModel* robot = nullptr;
 };
 
 /// Traffic counters of one bus.
@@ -85,6 +91,14 @@ class Plant {
   /// Fx Fy Fz [N], Tx Ty Tz [Nm]; non-finite values throw std::invalid_argument.
   void setSensorWrench(const std::string& wrist, const Wrench& wrench);
   void setBusSilent(const std::string& bus, bool silent);
+  /// A sphere the wrist's hand may press into (robot base frame), or none. Needs the robot
+  /// (PlantOptions::robot), else std::invalid_argument; so does a non-positive radius or
+  /// stiffness.
+  void setContactBody(const std::string& wrist, const std::optional<ContactBody>& body);
+  /// The hand's last penetration into its contact body [m] (0: none).
+  double contactDepth(const std::string& wrist) const;
+  /// The hand's palm point in the base frame (nullptr without a robot).
+  const Eigen::Vector3d* palm(const std::string& wrist) const;
 
   // -- lookup (throw std::invalid_argument naming the name and listing the valid ones) --
   DriveEmulator& drive(const std::string& joint);
@@ -104,6 +118,8 @@ class Plant {
   struct Bus;
   struct DriveSlot;
   struct SensorSlot;
+  struct Model;
+  void updateModel() noexcept;
   std::size_t busIndex(const std::string& name) const;
   std::size_t driveIndex(const std::string& joint) const;
   std::size_t sensorIndex(const std::string& wrist) const;
@@ -111,6 +127,7 @@ class Plant {
   std::vector<std::unique_ptr<Bus>> buses_;
   std::vector<std::unique_ptr<DriveSlot>> drives_;
   std::vector<std::unique_ptr<SensorSlot>> sensors_;
+  std::unique_ptr<Model> model_;
   std::size_t maxFramesPerPoll_ = 4096;
 };
 

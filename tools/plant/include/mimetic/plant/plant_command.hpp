@@ -7,7 +7,10 @@
 //   sdo-abort JOINT INDEX:SUB CODE   next SDO access to INDEX:SUB (hex) aborts with CODE (hex)
 //   saturate WRIST on|off            force the sensor's gauges to their limits
 //   ft-status WRIST WORD             the sensor's status word (hex; 0 clears)
-//   wrench WRIST FX FY FZ TX TY TZ   the wrench the sensor feels [N, Nm]
+//   wrench WRIST FX FY FZ TX TY TZ   the wrench the sensor feels [N, Nm] (with --robot: added
+//                                    to the hand's weight and contact)
+//   contact WRIST X Y Z R K | off    a sphere (centre [m] in the robot base frame, radius [m],
+//                                    stiffness [N/m]) the hand presses into (needs --robot)
 //   silence BUS on|off               the bus's devices stop / resume sending
 //   status                           the plant's report
 //   quit                             stop the plant
@@ -32,6 +35,7 @@ struct PlantCommand {
     Saturate,
     FtStatus,
     SetWrench,
+    Contact,
     Silence,
     Status,
     Quit,
@@ -42,8 +46,9 @@ struct PlantCommand {
   std::uint16_t index = 0;      ///< SdoAbort
   std::uint8_t subIndex = 0;    ///< SdoAbort
   std::uint32_t abortCode = 0;  ///< SdoAbort
-  bool on = false;              ///< Saturate, Silence
+  bool on = false;              ///< Saturate, Silence, Contact
   Wrench wrench{};              ///< SetWrench [N, Nm]
+  ContactBody contact;          ///< Contact (on): the sphere, robot base frame
 };
 
 /// Parses one command (leading/trailing blanks and a trailing newline are ignored). Throws
