@@ -6,18 +6,35 @@ find_package(GTest REQUIRED)
 find_package(orocos_kdl REQUIRED)
 include(GoogleTest)
 
+# Orocos KDL, the kinematics oracle, in a shared library of its own: Debian's libkdl is built for
+# baseline x86-64 (Eigen aligned to 16 bytes) and its headers hold Eigen objects that libkdl
+# allocates, while release builds our code with -march=native (64 bytes on AVX-512). The one TU
+# that includes KDL gets libkdl's Eigen alignment and hidden symbols (its Eigen instantiations
+# never merge with ours); everything else sees plain data only (support/kdl_oracle.hpp).
+add_library(mimetic_kdl_oracle SHARED support/kdl_oracle.cpp)
+target_include_directories(mimetic_kdl_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(mimetic_kdl_oracle PRIVATE MIMETIC_KDL_ORACLE_BUILD
+  EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MAX_STATIC_ALIGN_BYTES=16)
+set_target_properties(mimetic_kdl_oracle PROPERTIES CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+target_link_libraries(mimetic_kdl_oracle PRIVATE ${orocos_kdl_LIBRARIES} Eigen3::Eigen
+  urdfdom::urdfdom_model mimetic_warnings)
+# Executables linking the oracle keep their Eigen code from libkdl (support/kdl_oracle_exe.map).
+target_link_options(mimetic_kdl_oracle INTERFACE
+  "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/support/kdl_oracle_exe.map")
+set_property(TARGET mimetic_kdl_oracle PROPERTY INTERFACE_LINK_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/support/kdl_oracle_exe.map)
+
 add_library(mimetic_test_support STATIC
   support/alloc_guard.cpp
-  support/kdl_tree.cpp
   support/paths.cpp
   support/mini_robot.cpp
   support/robots.cpp
   support/kdl_compare.cpp
 )
-target_include_directories(mimetic_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support
-  ${orocos_kdl_INCLUDE_DIRS})
+target_include_directories(mimetic_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(mimetic_test_support PUBLIC mimetic::control mimetic::model_loader
-  ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model GTest::gtest PRIVATE mimetic_warnings)
+  mimetic_kdl_oracle urdfdom::urdfdom_model GTest::gtest PRIVATE mimetic_warnings)
 target_compile_definitions(mimetic_test_support PRIVATE
   MIMETIC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" MIMETIC_TEST_DATA_DIR="${MIMETIC_DATA_DIR}")
 

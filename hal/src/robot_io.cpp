@@ -65,7 +65,7 @@ std::string hex4(unsigned v) {
 RobotIo::RobotIo(const bus::CanConfig& config, const ChannelFactory& channels,
                  const RobotIoOptions& options)
     : config_(config), options_(options) {
-  options_.boot.sdoTimeoutNs = nsFromMs(config_.sdoTimeoutMs);
+  if (options_.boot.sdoTimeoutNs == 0) options_.boot.sdoTimeoutNs = nsFromMs(config_.sdoTimeoutMs);
   if (options_.ftTimeoutNs == 0) {
     options_.ftTimeoutNs = static_cast<std::uint64_t>(config_.cyclePeriodS * 1.5e9);
   }
@@ -149,7 +149,7 @@ void RobotIo::configure(const canopen::BootClock& clock) {
         }
         if (clock.now() - start > options_.boot.sdoTimeoutNs) {
           throw BootError(who + ": no reply to '" + cal.stepName() + "' within " +
-                          std::to_string(config_.sdoTimeoutMs) +
+                          std::to_string(options_.boot.sdoTimeoutNs / 1'000'000) +
                           " ms: check its power, base id and bit rate");
         }
         clock.idle();

@@ -2,12 +2,10 @@
 // the COG Jacobian, against the same work done with Orocos KDL in the same binary.
 #include <benchmark/benchmark.h>
 
-#include <kdl/treefksolverpos_recursive.hpp>
-#include <kdl/treejnttojacsolver.hpp>
-
 #include <random>
 
-#include "kdl_tree.hpp"
+#include "kdl_compare.hpp"
+#include "kdl_oracle.hpp"
 #include "mimetic/control/kinematics.hpp"
 #include "mimetic/loader/robot_loader.hpp"
 #include "robots.hpp"
@@ -53,20 +51,15 @@ BENCHMARK(BM_Mimetic_ForwardKinematicsOnly);
 // link, reference point moved to the marker) is what it costs to replace ours.
 void BM_Kdl_FkMarkerJacobians(benchmark::State& state) {
   const RobotModel& m = defaultRobot();
-  const test::KdlRobot kdl = test::buildKdlTree(m.urdfFile);
-  KDL::TreeFkSolverPos_recursive fk(kdl.tree);
-  KDL::TreeJntToJacSolver jac(kdl.tree);
+  // KDL only through the plain-data oracle (kdl_oracle.hpp: libkdl's Eigen ABI is not ours).
+  test::KdlOracle kdl(m.urdfFile);
   std::mt19937 rng(1);
-  const KDL::JntArray q = test::toKdlJoints(m, kdl, test::randomConfiguration(m, rng));
-  KDL::Jacobian J(kdl.tree.getNrOfJoints());
-  KDL::Frame f;
+  kdl.setJoints(test::toKdlJoints(m, kdl, test::randomConfiguration(m, rng)));
   for (auto _ : state) {
     for (const MarkerPoint& mk : m.markers) {
       const std::string& link = m.links[static_cast<std::size_t>(mk.link)].name;
-      fk.JntToCart(q, f, link);
-      jac.JntToJac(q, J, link);
-      J.changeRefPoint(f.M * KDL::Vector(mk.offset.x(), mk.offset.y(), mk.offset.z()));
-      benchmark::DoNotOptimize(J.data.data());
+      const auto J = kdl.pointJacobian(link, {mk.offset.x(), mk.offset.y(), mk.offset.z()});
+      benchmark::DoNotOptimize(J.data());
     }
   }
 }

@@ -22,12 +22,17 @@ else()
   mimetic_add_test(test_hil_socketcan hil test_hil_socketcan.cpp)
   target_link_libraries(test_hil_socketcan PRIVATE mimetic::hal)
   # The CAN master against the mimetic-plant process on the default robot's buses (can0..11).
-  mimetic_add_test(test_hil_robot hil test_hil_robot.cpp)
-  target_link_libraries(test_hil_robot PRIVATE mimetic::hal mimetic::plant)
+  # 5000 lock-step cycles take about 70 s in user-mode Linux on an idle 2-core host and 110 s
+  # on a loaded one: more than the guest's default per-test timeout of 120 s allows for.
+  add_executable(test_hil_robot test_hil_robot.cpp)
+  target_link_libraries(test_hil_robot PRIVATE mimetic_test_support GTest::gtest_main
+    mimetic_warnings mimetic::hal mimetic::plant)
+  gtest_discover_tests(test_hil_robot PROPERTIES LABELS hil TIMEOUT 300
+    SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" DISCOVERY_TIMEOUT 60)
   target_compile_definitions(test_hil_robot PRIVATE MIMETIC_PLANT="$<TARGET_FILE:mimetic-plant>"
     MIMETIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_hil_robot mimetic-plant)
 endif()
 
 add_test(NAME hil.uml COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-in-uml.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(hil.uml PROPERTIES LABELS "hil;uml" TIMEOUT 400 SKIP_RETURN_CODE 77)
+set_tests_properties(hil.uml PROPERTIES LABELS "hil;uml" TIMEOUT 700 SKIP_RETURN_CODE 77)

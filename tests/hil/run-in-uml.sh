@@ -15,7 +15,7 @@
 # binary links AddressSanitizer, which cannot run inside UML (the asan preset builds it with
 # UBSan only, so it runs).
 #
-# Environment: MIMETIC_UML (default linux.uml), MIMETIC_UML_TIMEOUT [s] (default 300),
+# Environment: MIMETIC_UML (default linux.uml), MIMETIC_UML_TIMEOUT [s] (default 600),
 # MIMETIC_UML_MEM (default 256M), MIMETIC_UML_KEEP=1 keeps the temporary directory;
 # MIMETIC_HIL_CYCLES is passed to the guest (test_hil_robot's cycle count, for profiling).
 set -uo pipefail
@@ -88,7 +88,7 @@ mkdir -p "$run/ctest"
 cp "$hil_dir/CTestTestfile.cmake" "$run/ctest/"
 chmod 755 "$run/init.sh"
 
-timeout_s=${MIMETIC_UML_TIMEOUT:-300}
+timeout_s=${MIMETIC_UML_TIMEOUT:-600}
 echo "run-in-uml: booting $uml_path (modules $modules) for the HIL tests in $hil_dir"
 start=$(date +%s%N)
 # con0: no input (CI has no terminal), output to the console log. uml_dir/umid keep UML's

@@ -35,7 +35,9 @@ using ChannelFactory = std::function<std::unique_ptr<can::CanChannel>(const bus:
 ChannelFactory socketCanChannels();
 
 struct RobotIoOptions {
-  canopen::BootTiming boot;          ///< sdoTimeoutNs is taken from the configuration
+  /// Boot timeouts; sdoTimeoutNs 0 takes the configuration's sdo_timeout_ms (the HIL tests
+  /// give more: user-mode Linux on a loaded host answers late).
+  canopen::BootTiming boot{2'000'000'000, 0, 1'000'000'000};
   std::uint32_t staleLimit = 3;      ///< consecutive stale cycles that latch a drive fault
   std::uint64_t ftTimeoutNs = 0;     ///< a READ_SG's replies; 0: 1.5 cycle periods
   std::uint32_t ftTimeoutLimit = 3;  ///< consecutive F/T timeouts that make a sensor silent
