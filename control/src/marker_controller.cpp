@@ -192,20 +192,29 @@ ControlStatus MarkerController::update(const Eigen::Ref<const Eigen::Matrix3Xd>&
     if (length > params_.maxSpringExtension) extension *= params_.maxSpringExtension / length;
     const Eigen::Vector3d f = model_.markers[i].stiffness * extension;
     ++springs;
-    double weight = 1.0;  // of this spring's own J_i^T f_i
+    Eigen::Vector3d applied = f;  // what acts through this marker's own J_i
     const int side = handOf_[i];
     if (side >= 0 && reshaped[static_cast<std::size_t>(side)]) {
       // A marker of H_k: its force gives way to the hand spring, its torque about the hinge
       // point stays (see the blend below).
       const auto k = static_cast<std::size_t>(side);
-      weight = 1.0 - std::min(hands[k].delta, 1.0);
+      const double delta = std::min(hands[k].delta, 1.0);
+      applied = (1.0 - delta) * f;
       handTorque[k] += (point - hinge[k]).cross(f);
+      if (static_cast<int>(i) == model_.hands[k].wristMarker && hands[k].wristValid &&
+          hands[k].wristTarget.allFinite() && params_.wristSpringStiffness > 0.0) {
+        // The wrist spring: the wrist marker pulled, with weight delta, to where palm-to-palm
+        // contact puts it (HandSpringCommand::wristTarget).
+        Eigen::Vector3d reach = hands[k].wristTarget - point;
+        const double r = reach.norm();
+        if (r > params_.maxSpringExtension) reach *= params_.maxSpringExtension / r;
+        applied += delta * params_.wristSpringStiffness * reach;
+      }
     }
     const auto row = 3 * static_cast<Eigen::Index>(i);
     for (Eigen::Index c = 0; c < n; ++c) {
       force_(c) +=
-          weight *
-          kin_.markerJacobian.block<3, 1>(row, columns_[static_cast<std::size_t>(c)]).dot(f);
+          kin_.markerJacobian.block<3, 1>(row, columns_[static_cast<std::size_t>(c)]).dot(applied);
     }
   }
   if (springs == 0 && status == ControlStatus::Ok) status = ControlStatus::NoMarkers;

@@ -253,10 +253,64 @@ TEST(HandSpring, ApproachGuardBacksAwayFromAPartnerMovingIn) {
   }
 }
 
+// The wrist spring (beyond the paper): with the hand spring holding the palm point on the
+// partner's, the wrist marker is pulled to a target that turns the forearm 35 degrees about the
+// palm. Without it the reference's marker springs keep the hand's orientation and the wrist
+// stays where they put it; with it the wrist gets there while the palm stays, and it settles
+// (an explicit stiff spring would ring at the Nyquist rate).
+TEST(HandSpring, WristSpringTurnsTheHandAboutThePalm) {
+  const RobotModel& m = robot();
+  const Scene s = homeScene();
+  KinematicsData kin(m);
+  forwardKinematics(m, kin, s.base, m.home);
+  computeMarkerPositions(m, kin);
+  const int wristMarker = m.hands[0].wristMarker;
+  const Eigen::Vector3d palm = s.rightHand + Eigen::Vector3d(0.08, -0.04, 0.06);
+  const Eigen::Vector3d arm = kin.markerPosition.col(wristMarker) - s.rightHand;
+  const Eigen::Vector3d wristTarget =
+      palm + Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitY()).toRotationMatrix() * arm;
+  MarkerControllerParams p;
+  p.handSpringStiffness = 48000.0;
+  p.wristSpringStiffness = 8000.0;  // the contact experiment's (contactMarkerControl)
+  std::array<double, 2> wristGap{}, palmGap{};
+  for (bool wrist : {false, true}) {
+    MarkerController c(m, p);
+    c.reset(m.home, s.base);
+    std::array<HandSpringCommand, 2> hands{};
+    hands[0] = {1.0, palm, Eigen::Vector3d::Zero(), true};
+    hands[0].wristValid = wrist;
+    hands[0].wristTarget = wristTarget;
+    int limited = 0;
+    double worstRate = 0.0;
+    for (int k = 0; k < 1500; ++k) {
+      const ControlStatus st = c.update(s.targets, s.visible, kDt, hands);
+      if (k < 1250) continue;  // the last 0.5 s: settled
+      limited += st == ControlStatus::VelocityLimited ? 1 : 0;
+      worstRate = std::max(worstRate, c.state().qdot.cwiseAbs().maxCoeff());
+    }
+    const auto w = static_cast<std::size_t>(wrist);
+    forwardKinematics(m, kin, c.state().base, c.state().q);
+    computeMarkerPositions(m, kin);
+    wristGap[w] = (kin.markerPosition.col(wristMarker) - wristTarget).norm();
+    palmGap[w] = (rightHinge(c) - palm).norm();
+    std::printf(
+        "wrist spring %s: wrist marker %.1f mm from its target, palm %.1f mm from the "
+        "partner's; settled: worst joint rate %.4f rad/s, %d velocity-limited ticks\n",
+        wrist ? "on" : "off", 1e3 * wristGap[w], 1e3 * palmGap[w], worstRate, limited);
+    EXPECT_EQ(limited, 0);
+    EXPECT_LT(worstRate, 0.05);
+    EXPECT_LT(palmGap[w], 0.01);  // the hand spring keeps the palm point either way
+  }
+  EXPECT_GT(wristGap[0], 0.04);  // without it, the reference's orientation
+  EXPECT_LT(wristGap[1], 0.5 * wristGap[0]);
+}
+
 TEST(HandSpring, UpdateWithHandSpringsAllocatesNothing) {
   const RobotModel& m = robot();
   const Scene s = homeScene();
-  MarkerController c(m, {});
+  MarkerControllerParams p;
+  p.wristSpringStiffness = 8000.0;  // and the wrist spring
+  MarkerController c(m, p);
   c.reset(m.home, s.base);
   std::array<HandSpringCommand, 2> hands{};
   hands[0] = {0.6, s.rightHand + Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d::Zero(), true};
@@ -266,6 +320,8 @@ TEST(HandSpring, UpdateWithHandSpringsAllocatesNothing) {
     h.partner = h.target;
     h.partnerVelocity = Eigen::Vector3d(-0.5, 0, 0);
     h.stopDistance = 0.03;
+    h.wristValid = true;
+    h.wristTarget = h.target + Eigen::Vector3d(0.02, 0.0, -0.1);
   }
   c.update(s.targets, s.visible, kDt, hands);
   test::AllocGuard g;

@@ -78,13 +78,40 @@ TEST(HighFive, ApproachGuardKeepsAPartnerSweepingThroughBelowTheForceLimit) {
   EXPECT_TRUE(on.touched);
 }
 
+// The partner 15 cm farther and 13 cm higher than where the motion was learned (trial 2 of the
+// 200 below): the stretched arm brings the palm points together but, with the hand spring
+// alone, meets the partner's hand at an angle, the wrist markers (on the forearm, behind the
+// palm) 0.184 m apart. The wrist spring turns the hand to meet the partner's palm to palm.
+TEST(HighFive, WristSpringBringsTheWristsTogetherWhenTheArmIsStretched) {
+  HighFiveTrial t;
+  t.partnerOffset = Eigen::Vector3d(0.135, -0.115, 0.133);
+  t.partnerSpeed = 0.9;
+  HighFiveSetup palmOnly;
+  palmOnly.wristSpring = false;
+  const HighFiveSession without(test::defaultRobot(), markerSet(), palmOnly);
+  const HighFiveResult off = without.run(t);
+  const HighFiveResult on = session().run(t);
+  std::printf(
+      "partner 15 cm farther: closest wrists %.3f m without the wrist spring, %.3f m with it "
+      "(palms %.3f / %.3f m, peak force %.1f / %.1f N)\n",
+      off.closestWristDistance, on.closestWristDistance, off.closestPalmDistance,
+      on.closestPalmDistance, off.peakForce, on.peakForce);
+  EXPECT_TRUE(off.touched);
+  EXPECT_GT(off.closestWristDistance, 0.16);  // palms touch, wrists apart: at an angle
+  EXPECT_TRUE(on.touched);
+  EXPECT_LE(on.closestWristDistance, 0.16);  // the paper's 0.155 m
+  EXPECT_TRUE(on.withinForceLimit);
+}
+
 // 200 trials, the partner moved by +-15 cm per axis and its timing changed by +-20 %: the same
 // trials with and without reshaping. The issue's bars: with reshaping the palms touch in >= 99 %
-// of the trials, the peak contact force stays below the configured limit (50 N) in every trial,
-// delta ramps without switching and the commanded joint rates stay within their limits.
-// Measured: touched 200 with reshaping, 15 without; peak force 3.2 to 12.5 N (median 6.8 N);
-// wrist markers <= 0.16 m apart in 172 (the others touch with the arm stretched, where the
-// forearm marker lies behind the palm: up to 0.184 m at 38 mm between the palm points).
+// of the trials (closest wrist-marker distance <= 0.16 m, the paper's 0.155 m, in >= 99 % too),
+// the peak contact force stays below the configured limit (50 N) in every trial, delta ramps
+// without switching and the commanded joint rates stay within their limits.
+// Measured: palms touched 200 with reshaping, 15 without; wrist markers <= 0.16 m apart in 200
+// (min 0.007 / median 0.071 / max 0.140 m; without the wrist spring 172, up to 0.184 m, the
+// stretched arm meeting the partner's hand at an angle); peak force 3.8 to 20.7 N (median 8.0,
+// p95 16.7 N).
 TEST(HighFive, ReshapingMakesContactFarMoreOftenThanFollowing) {
 #if defined(__SANITIZE_ADDRESS__)
   // 400 whole sessions take minutes unoptimized under ASan; the tests above run the same code
@@ -133,8 +160,9 @@ TEST(HighFive, ReshapingMakesContactFarMoreOftenThanFollowing) {
       touched, touchedPlain, palms.back(), wrists.front(), at(wrists, 0.5), wrists.back(),
       closeWrists, limit, gentle, forces.front(), at(forces, 0.5), at(forces, 0.95), forces.back(),
       worstVelocity, worstDeltaStep);
-  EXPECT_GE(touched, trials * 99 / 100);  // the issue: >= 99 %
-  EXPECT_EQ(gentle, trials);              // below the limit in every trial
+  EXPECT_GE(touched, trials * 99 / 100);      // the issue: >= 99 %
+  EXPECT_GE(closeWrists, trials * 99 / 100);  // and by the paper's measure, the wrist markers
+  EXPECT_EQ(gentle, trials);                  // below the limit in every trial
   EXPECT_GE(touched, touchedPlain + trials / 2);
   EXPECT_LE(worstVelocity, 1.0 + 1e-9);
   EXPECT_LT(worstDeltaStep, 0.05);  // delta ramps over several ticks: no switch

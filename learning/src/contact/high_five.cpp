@@ -62,6 +62,14 @@ mocap::MarkerSequence transformed(const mocap::MarkerSequence& seq, const Pose& 
   return out;
 }
 
+/// The partner's wrist marker `wrist` turned half a turn about the axis through `contact` along
+/// the unit finger direction `fingers`: R v = 2 (f.v) f - v for v = wrist - contact.
+Eigen::Vector3d palmToPalmWrist(const Eigen::Vector3d& wrist, const Eigen::Vector3d& fingers,
+                                const Eigen::Vector3d& contact) {
+  const Eigen::Vector3d v = wrist - contact;
+  return contact + 2.0 * fingers.dot(v) * fingers - v;
+}
+
 int peakFrame(const std::vector<Eigen::Vector3d>& palm, int from) {
   int best = from;
   for (int f = from; f < static_cast<int>(palm.size()); ++f) {
@@ -259,6 +267,22 @@ HighFiveResult HighFiveSession::run(const HighFiveTrial& trial) const {
           std::max(0.0, estimator.externalWrench(Side::Right).head<3>().dot(approachSide));
       hands[0].target = approach.update(goal, partnerVelocity, pressing, kDt);
       hands[0].targetVelocity = approach.velocity();
+      if (setup_.wristSpring) {
+        // Where palm-to-palm contact puts the robot's wrist marker: two right hands meet
+        // palm to palm when one is the other turned half a turn about the finger axis through
+        // the contact point (palms opposite, fingers alike, thumbs opposite), so the partner's
+        // wrist marker turned so. The partner's finger axis: its wrist markers' midpoint to
+        // its palm.
+        const Eigen::Vector3d wristB =
+            interpolate(partner_, set_.index("r_wrist_b"), partnerTime) + trial.partnerOffset;
+        const Eigen::Vector3d fingers = partnerPalm - 0.5 * (partnerWrist + wristB);
+        if (fingers.norm() > 1e-6) {
+          hands[0].wristValid = true;
+          hands[0].wristTarget =
+              palmToPalmWrist(partnerWrist, fingers.normalized(),
+                              partnerPalm + 0.5 * setup_.contactRadius * approachSide);
+        }
+      }
     } else {
       approach.deactivate();
     }

@@ -9,7 +9,9 @@
 // J_h,k^T (delta_k F_h,k + (1 - delta_k) F_w,k, T_w,k), F_h,k = k_h (partner hand - hand),
 // with D from the double-diagonalization design (damping_design.hpp), which may come from
 // another thread, and tau_l the hardware-limit repulsion. Beyond the paper: each spring's pull
-// saturates at maxSpringExtension, and the hardware limits themselves are a hard stop (the
+// saturates at maxSpringExtension; during contact the wrist marker may also be pulled, with
+// weight delta, to where palm-to-palm contact puts it (the wrist spring, so the hands meet face
+// to face and not only at the palm point); and the hardware limits themselves are a hard stop (the
 // repulsion keeps joints out of the last delta; the stop only catches what it cannot). The
 // simulated q is what the joints (or the impedance controller, sec. 5.1) are commanded.
 //
@@ -57,6 +59,13 @@ struct MarkerControllerParams {
   /// [m] beyond this distance from the partner's hand the guard is silent (its bound would
   /// exceed any hand speed: 15 1/s x 0.2 m = 3 m/s).
   double guardRange = 0.2;
+  /// [N/m] stiffness of the wrist spring (HandSpringCommand::wristTarget), weighted by delta
+  /// like the hand spring: it re-aims the wrist marker's spring, during contact, at where
+  /// palm-to-palm contact puts the wrist. 0 turns it off. The contact experiment uses 8000 N/m
+  /// (contactMarkerControl in learning/contact/high_five.hpp, measured there: 200 of 200
+  /// randomized high fives with the wrist markers <= 0.16 m apart, 172 without). Integrated
+  /// explicitly: measured settled at 8000 N/m (test_hand_spring).
+  double wristSpringStiffness = 0.0;
 };
 
 /// The weight delta_k of the hand spring (sec. 5.2) from the expected distance d_r,k between
@@ -78,6 +87,13 @@ struct HandSpringCommand {
   Eigen::Vector3d partner = Eigen::Vector3d::Zero();
   Eigen::Vector3d partnerVelocity = Eigen::Vector3d::Zero();
   double stopDistance = 0.0;  ///< [m] hand-to-partner distance at which closing must stop
+  /// Beyond the paper, the wrist spring (MarkerControllerParams::wristSpringStiffness): when
+  /// set (and the hand spring is on), the hand's wrist marker (Hand::wristMarker) is also
+  /// pulled, with weight delta, towards `wristTarget` (world [m]): where the wrist must be for
+  /// the palms to meet face to face. The hand spring alone places the palm point only; the
+  /// hand's orientation is left to the marker springs of the reference.
+  bool wristValid = false;
+  Eigen::Vector3d wristTarget = Eigen::Vector3d::Zero();
 };
 
 enum class ControlStatus : std::uint8_t {

@@ -31,9 +31,19 @@ namespace mimetic {
 /// implicit hand spring and the approach guard: 24000 N/m touches in 198 (197 and 198 with
 /// two other seeds), 36000 and 48000 in 200 of 200 for all three seeds; peak forces the same
 /// within 1 N. (An earlier, explicit hand spring rang at the Nyquist rate above 12000 N/m.)
+///
+/// The wrist spring (HighFiveSetup::wristSpring) 8000 N/m: the hand spring places the palm point
+/// only, and with the partner up to 15 cm farther than where the motion was learned the
+/// stretched arm met the partner's hand at an angle, the wrist markers (on the forearm, behind
+/// the palm) up to 0.184 m apart with the palms touching. Measured over the same 200 trials
+/// (seed 2010; worst of seeds 1-3 in brackets), wrist markers <= 0.16 m apart in: 172 (170)
+/// without, 198 (198) at 2000 N/m, 200 (198) at 5000, 200 (200) at 6000 and 8000; their
+/// largest closest distance 0.184, 0.162, 0.150 (0.162), 0.147 (0.159), 0.140 (0.154) m; the
+/// largest peak force 12.5, 13.5, 15.6, 15.6, 20.7 (20.5) N; at 10000 N/m 0.132 m and 25.4 N.
 inline MarkerControllerParams contactMarkerControl() {
   MarkerControllerParams p;
   p.handSpringStiffness = 48000.0;
+  p.wristSpringStiffness = 8000.0;
   return p;
 }
 
@@ -54,6 +64,11 @@ struct HighFiveSetup {
   /// outside the contact radius; blended to `preload` inside it as delta rises. Measured, the
   /// largest peak force over 3 x 200 trials: 44 N at 0, 38 N at 0.01 m, 32.5 N at 0.02 m.
   double releaseClearance = 0.02;
+  /// Reshaping trials also pull the robot's wrist marker (MarkerControllerParams::
+  /// wristSpringStiffness, HandSpringCommand::wristTarget) to where palm-to-palm contact puts
+  /// it: the partner's wrist marker turned half a turn about the partner's finger axis through
+  /// the contact point, so the hands meet face to face rather than at an angle.
+  bool wristSpring = true;
   HandApproachParams approach;  ///< how the hand spring's attachment closes the gap
   MarkerControllerParams control = contactMarkerControl();  ///< including the hand spring
 };
