@@ -20,6 +20,9 @@ add_library(mimetic_learning
   src/mocap/virtual_markers.cpp
   src/imitation/imitation.cpp
   src/contact/high_five.cpp
+  src/interaction/hand_correspondence.cpp
+  src/interaction/interaction_primitives.cpp
+  src/interaction/paper_interactions.cpp
   src/hmm/chain.cpp
   src/hmm/gaussian_hmm.cpp
   src/hmm/full_covariance.cpp

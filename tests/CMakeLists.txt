@@ -118,6 +118,12 @@ target_link_libraries(test_realdata_imitation PRIVATE mimetic::learning)
 mimetic_add_test(test_contact unit
   learning/test_high_five.cpp
 )
+# Mimetic communication (issue 8): hand correspondence, interaction primitives, the strategy.
+mimetic_add_test(test_interaction unit
+  learning/test_hand_correspondence.cpp
+  learning/test_interaction_primitives.cpp
+)
+target_link_libraries(test_interaction PRIVATE mimetic::learning)
 target_link_libraries(test_contact PRIVATE mimetic::learning)
 mimetic_add_test(test_realdata_hmm realdata
   learning/test_realdata_hmm.cpp

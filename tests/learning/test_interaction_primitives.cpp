@@ -1,0 +1,158 @@
+// Interaction primitives (sec. 4.4 step 3, 4.5, 4.6) at the symbol level: the eight of sec. 6.4
+// trained from episodes with random timing and recognition errors, recognized from the
+// partner's labels alone (robot stream and correspondence missing), and decoded to the robot's
+// motion primitive and the hand correspondence.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <random>
+
+#include "mimetic/learning/interaction/interaction_primitives.hpp"
+#include "mimetic/learning/interaction/paper_interactions.hpp"
+
+namespace mimetic::interaction {
+namespace {
+
+using mocap::Motion;
+
+constexpr double kRate = 10.0;  // symbolic frames per second
+
+Correspondence correspondenceOf(Motion m) {
+  switch (m) {
+    case Motion::HomePositioning:
+      return Correspondence::None;
+    case Motion::HighTen:
+    case Motion::LowTenRequest:
+    case Motion::LowTenAnswer:
+      return Correspondence::Opposite;
+    default:
+      return Correspondence::Same;
+  }
+}
+
+// One episode as learning by active involvement yields it: Home, the robot's motion, the
+// partner's reaction starting a little later, Home again; a few partner frames misrecognized.
+Episode episode(Motion robot, Motion partner, std::mt19937& rng, double errorRate = 0.05) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int pre = static_cast<int>(kRate * (0.5 + u(rng)));
+  const int action = static_cast<int>(kRate * (2.0 + u(rng)));
+  const int delay = static_cast<int>(kRate * (0.3 + 0.5 * u(rng)));
+  const int post = static_cast<int>(kRate * (0.5 + u(rng)));
+  const int T = pre + action + delay + post;
+  const int home = motionLabel(Motion::HomePositioning);
+  Episode e;
+  for (int t = 0; t < T; ++t) {
+    const bool robotActs = t >= pre && t < pre + action;
+    const bool partnerActs = t >= pre + delay && t < pre + delay + action;
+    e.robot.push_back(robotActs ? motionLabel(robot) : home);
+    int p = partnerActs ? motionLabel(partner) : home;
+    if (u(rng) < errorRate) p = static_cast<int>(u(rng) * 12.0) % 12;
+    e.partner.push_back(p);
+    e.correspondence.push_back(static_cast<int>(robotActs && partnerActs ? correspondenceOf(robot)
+                                                                         : Correspondence::None));
+  }
+  return e;
+}
+
+InteractionLibrary trainedLibrary(unsigned seed = 1) {
+  std::mt19937 rng(seed);
+  std::vector<std::string> names;
+  std::vector<std::vector<Episode>> episodes;
+  for (const InteractionSpec& spec : paperInteractions()) {
+    names.push_back(spec.name);
+    episodes.emplace_back();
+    for (int k = 0; k < 6; ++k) {
+      for (const auto& [r, p] : spec.pairs) episodes.back().push_back(episode(r, p, rng));
+    }
+  }
+  return InteractionLibrary::train(names, episodes, 12, motionLabel(Motion::HomePositioning));
+}
+
+TEST(InteractionPrimitives, EveryInteractionIsRecognizedFromThePartnersLabelsAlone) {
+  const InteractionLibrary lib = trainedLibrary();
+  ASSERT_EQ(lib.models().size(), 8U);
+  std::mt19937 rng(99);
+  int right = 0, total = 0;
+  for (std::size_t i = 1; i < paperInteractions().size(); ++i) {  // Home is tested below
+    for (const auto& [robot, partner] : paperInteractions()[i].pairs) {
+      for (int k = 0; k < 10; ++k) {
+        const Episode e = episode(robot, partner, rng);
+        // Decide while the partner acts: up to the middle of its action.
+        std::vector<int> seen;
+        for (int t = 0; t < e.frames(); ++t) {
+          seen.push_back(e.partner[static_cast<std::size_t>(t)]);
+          if (e.robot[static_cast<std::size_t>(t)] != motionLabel(Motion::HomePositioning) &&
+              e.partner[static_cast<std::size_t>(t)] == motionLabel(partner) && seen.size() > 20) {
+            break;
+          }
+        }
+        const InteractionDecision d = lib.decide(seen);
+        ++total;
+        right += d.interaction == static_cast<int>(i) && d.robotLabel == motionLabel(robot) &&
+                 d.correspondence == correspondenceOf(robot);
+      }
+    }
+  }
+  std::printf("interaction recognized and decoded (robot label and correspondence) in %d of %d\n",
+              right, total);
+  EXPECT_GE(right, total * 98 / 100);
+}
+
+TEST(InteractionPrimitives, APartnerAtRestIsHomePositioningAndTheRobotStaysHome) {
+  const InteractionLibrary lib = trainedLibrary();
+  const int home = motionLabel(Motion::HomePositioning);
+  const std::vector<int> resting(30, home);
+  const InteractionDecision d = lib.decide(resting);
+  EXPECT_EQ(lib.names()[static_cast<std::size_t>(d.interaction)], "Home Positioning");
+  EXPECT_EQ(d.robotLabel, home);
+  EXPECT_EQ(d.correspondence, Correspondence::None);
+}
+
+TEST(InteractionPrimitives, TheAnswerToARequestIsDecodedFromThePartnersRequest) {
+  const InteractionLibrary lib = trainedLibrary();
+  const int home = motionLabel(Motion::HomePositioning);
+  std::vector<int> partner(8, home);
+  for (int t = 0; t < 12; ++t) partner.push_back(motionLabel(Motion::LowTenRequest));
+  const InteractionDecision d = lib.decide(partner);
+  EXPECT_EQ(lib.names()[static_cast<std::size_t>(d.interaction)], "Low Ten");
+  EXPECT_EQ(d.robotLabel, motionLabel(Motion::LowTenAnswer));
+  EXPECT_EQ(d.correspondence, Correspondence::Opposite);
+  EXPECT_GT(d.margin, 0.0);
+}
+
+TEST(InteractionPrimitives, BadInputIsRefusedByName) {
+  std::mt19937 rng(3);
+  Episode bad = episode(Motion::HighTen, Motion::HighTen, rng);
+  bad.partner.pop_back();
+  try {
+    InteractionLibrary::train({"High Ten"}, {{bad}}, 12, 0);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("interaction 'High Ten'"), std::string::npos);
+  }
+  EXPECT_THROW(InteractionLibrary::train({"A"}, {{}}, 12, 0), std::invalid_argument);
+  EXPECT_THROW(InteractionLibrary::train({"A", "B"},
+                                         {{episode(Motion::HighTen, Motion::HighTen, rng)}}, 12, 0),
+               std::invalid_argument);
+  const InteractionLibrary lib = trainedLibrary();
+  const std::vector<int> wrong{0, 12};
+  EXPECT_THROW(lib.decide(wrong), std::invalid_argument);
+}
+
+TEST(PaperInteractions, EightInteractionsCoverTheTwelveMotionsAndAnswers) {
+  EXPECT_EQ(paperInteractions().size(), 8U);
+  int covered = 0;
+  for (Motion m : mocap::interactionMotions()) {
+    const Motion a = cooperativeAnswer(m);
+    EXPECT_GE(interactionOf(m, a), 0) << mocap::motionName(m);
+    EXPECT_EQ(cooperativeAnswer(a), m) << mocap::motionName(m);  // the answer's answer
+    ++covered;
+  }
+  EXPECT_EQ(covered, 12);
+  EXPECT_EQ(cooperativeAnswer(Motion::LowTenRequest), Motion::LowTenAnswer);
+  EXPECT_EQ(cooperativeAnswer(Motion::Squat), Motion::HomePositioning);  // not an interaction
+  EXPECT_EQ(motionLabel(Motion::Squat), -1);
+}
+
+}  // namespace
+}  // namespace mimetic::interaction
