@@ -79,6 +79,14 @@ InteractionLibrary InteractionLibrary::train(const std::vector<std::string>& nam
     floorEmissions(m, options.emissionFloor);
     lib.models_.push_back(std::move(m));
   }
+  double most = -1.0;
+  for (std::size_t i = 0; i < lib.models_.size(); ++i) {
+    const double mass = lib.models_[i].emissions[kRobotStream].row(homeLabel).mean();
+    if (mass > most) {
+      most = mass;
+      lib.homeInteraction_ = static_cast<int>(i);
+    }
+  }
   return lib;
 }
 

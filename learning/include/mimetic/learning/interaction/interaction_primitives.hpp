@@ -72,12 +72,15 @@ class InteractionLibrary {
   const std::vector<std::string>& names() const noexcept { return names_; }
   int labels() const noexcept { return labels_; }
   int homeLabel() const noexcept { return home_; }
+  /// The interaction of rest: the one whose robot stream puts the most mass on Home.
+  int homeInteraction() const noexcept { return homeInteraction_; }
 
  private:
   std::vector<std::string> names_;
   std::vector<hmm::DiscreteHmm> models_;
   int labels_ = 0;
   int home_ = 0;
+  int homeInteraction_ = 0;
 };
 
 }  // namespace mimetic::interaction
