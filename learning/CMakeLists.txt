@@ -23,6 +23,7 @@ add_library(mimetic_learning
   src/interaction/hand_correspondence.cpp
   src/interaction/interaction_primitives.cpp
   src/interaction/paper_interactions.cpp
+  src/interaction/motion_layer.cpp
   src/interaction/interaction_tracker.cpp
   src/hmm/chain.cpp
   src/hmm/gaussian_hmm.cpp

@@ -122,6 +122,7 @@ mimetic_add_test(test_contact unit
 mimetic_add_test(test_interaction unit
   learning/test_hand_correspondence.cpp
   learning/test_interaction_primitives.cpp
+  learning/test_motion_layer.cpp
   learning/test_interaction_tracker.cpp
 )
 target_link_libraries(test_interaction PRIVATE mimetic::learning)
