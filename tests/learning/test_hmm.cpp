@@ -149,6 +149,38 @@ TEST(GaussianHmm, ForwardOfSeparatedStatesHasNoUnderflow) {
   EXPECT_NEAR(l, b.logLikelihood, 1e-9 * std::abs(b.logLikelihood));
 }
 
+TEST(GaussianHmm, ForwardKeepsAPathThatFallsFarBehindAndThenWins) {
+  // Left-to-right, states at 0, 10, 20 with variance 0.01, observed 0, 0, 20. At frame 1 state 1
+  // is exp(-5000) behind state 0, but only through it can frame 2 reach state 2: log P is about
+  // -5000, every other path about -20000. A scaled forward pass in linear probabilities
+  // underflows state 1 to exactly 0 at frame 1 and finds the sequence impossible.
+  GaussianHmm h;
+  h.topology = Topology::LeftToRight;
+  h.pi = Eigen::Vector3d(1.0, 0.0, 0.0);
+  h.A.setZero(3, 3);
+  h.A << 0.5, 0.5, 0.0, 0.0, 0.5, 0.5, 0.0, 0.0, 1.0;
+  h.means = Eigen::RowVector3d(0.0, 10.0, 20.0);
+  h.variances = Eigen::RowVector3d::Constant(0.01);
+  validate(h);
+  Sequence s;
+  s.values = Eigen::RowVector3d(0.0, 0.0, 20.0);
+  const BruteForce b = bruteForce(h, s);
+  ASSERT_LT(b.logLikelihood, -4000.0);
+  const double l = logLikelihood(h, s);
+  ASSERT_TRUE(std::isfinite(l));
+  EXPECT_NEAR(l, b.logLikelihood, 1e-12 * std::abs(b.logLikelihood));
+  // The posteriors: paths 0-1-2 and 0-0-1 tie (both pay one 10-unit miss and two halvings).
+  const Posteriors p = posteriors(h, s);
+  ASSERT_TRUE(p.gamma.allFinite());
+  EXPECT_NEAR(p.gamma(0, 1), 0.5, 1e-9);
+  EXPECT_NEAR(p.gamma(1, 1), 0.5, 1e-9);
+  EXPECT_NEAR(p.gamma(2, 2), 0.5, 1e-9);
+  EXPECT_NEAR(p.gamma(1, 2), 0.5, 1e-9);
+  EXPECT_NEAR(p.xiSum(0, 1), 1.0, 1e-9);  // 0 -> 1 at frame 0 or at frame 1
+  EXPECT_NEAR(p.xiSum(1, 2), 0.5, 1e-9);
+  EXPECT_TRUE(p.xiSum.allFinite());
+}
+
 TEST(GaussianHmm, MaskedDimensionEqualsTheMarginal) {
   std::mt19937_64 rng(5);
   for (Topology topo : kTopologies) {

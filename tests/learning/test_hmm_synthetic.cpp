@@ -6,7 +6,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <limits>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -124,6 +127,88 @@ TEST(HmmSynthetic, TableOneForThreeObservations) {
   for (std::size_t c = 0; c < observed.size(); ++c) {
     const auto expected = std::find(motions.begin(), motions.end(), observed[c]) - motions.begin();
     EXPECT_EQ(columns[c].best, expected) << mocap::motionName(observed[c]);
+  }
+}
+
+/// log P(O|λ) by a forward pass in log space (log-sum-exp over every allowed predecessor), with
+/// the per-element densities written out: independent of the library's chain and expansion.
+double referenceLogLikelihood(const GaussianHmm& h, const Sequence& s) {
+  const int n = h.states();
+  const double inf = std::numeric_limits<double>::infinity();
+  auto logEmission = [&](int j, int t) {
+    double l = 0.0;
+    for (int k = 0; k < s.dims(); ++k) {
+      if (!s.observed(k, t)) continue;
+      const double v = h.variances(k, j), dx = s.values(k, t) - h.means(k, j);
+      l -= 0.5 * (std::log(2.0 * std::numbers::pi * v) + dx * dx / v);
+    }
+    return l;
+  };
+  auto logSumExp = [&](const std::vector<double>& v) {
+    const double mx = *std::max_element(v.begin(), v.end());
+    if (!std::isfinite(mx)) return mx;
+    double sum = 0.0;
+    for (double e : v) sum += std::exp(e - mx);
+    return mx + std::log(sum);
+  };
+  std::vector<double> a(static_cast<std::size_t>(n)), next(a.size()), terms;
+  for (int j = 0; j < n; ++j) {
+    a[static_cast<std::size_t>(j)] = (h.pi(j) > 0.0 ? std::log(h.pi(j)) : -inf) + logEmission(j, 0);
+  }
+  for (int t = 1; t < s.frames(); ++t) {
+    for (int j = 0; j < n; ++j) {
+      terms.clear();
+      for (int i = 0; i < n; ++i) {
+        if (h.A(i, j) > 0.0) terms.push_back(a[static_cast<std::size_t>(i)] + std::log(h.A(i, j)));
+      }
+      next[static_cast<std::size_t>(j)] = logSumExp(terms) + logEmission(j, t);
+    }
+    a.swap(next);
+  }
+  return logSumExp(a);
+}
+
+// SPEC practice 9: EM never decreases the log-likelihood, here on the features the motion layer
+// trains on (67-D, 20 periodic states, variances at the floor): per-frame log-densities of the
+// states differ by thousands of nats, so a forward pass that lets a path's probability
+// underflow (it did: exp(-745) is 0 in double) loses it for good and under-reports log P by
+// 10^4 nats on a better model, which looked like a decrease and stopped EM at its first step
+// (measured before the fix, 3 exemplars: fist_hitting_request 177015 -> 166795, exact 204628;
+// high_ten 161757 -> 174105, exact 180312, then stuck on NaN posteriors).
+TEST(HmmSynthetic, EmNeverDecreasesTheLogLikelihoodOnFeatureData) {
+  for (mocap::Motion motion : {mocap::Motion::HighTen, mocap::Motion::FistHittingRequest}) {
+    std::vector<Sequence> data;
+    for (unsigned e = 1; e <= 3; ++e) data.push_back(features(motion, e));
+    TrainOptions o;
+    o.states = 20;
+    o.topology = Topology::Periodic;
+    o.tolerance = 0.0;
+    o.maxIterations = 8;
+    TrainReport rep;
+    const GaussianHmm m = train(data, o, &rep);
+    const char* name = mocap::motionName(motion);
+    ASSERT_EQ(rep.logLikelihood.size(), static_cast<std::size_t>(rep.iterations) + 1) << name;
+    ASSERT_GE(rep.logLikelihood.size(), 2U) << name;
+    std::printf("%s, 3 exemplars, 20 periodic states: log P", name);
+    for (double l : rep.logLikelihood) std::printf(" %.1f", l);
+    std::printf("\n");
+    for (std::size_t i = 1; i < rep.logLikelihood.size(); ++i) {
+      EXPECT_GE(rep.logLikelihood[i],
+                rep.logLikelihood[i - 1] - 1e-9 * std::abs(rep.logLikelihood[i - 1]))
+          << name << " iteration " << i;
+    }
+    // The returned model is the best seen, and its log P is the exact one.
+    const double best = *std::max_element(rep.logLikelihood.begin(), rep.logLikelihood.end());
+    double total = 0.0, reference = 0.0;
+    for (const Sequence& s : data) {
+      total += logLikelihood(m, s);
+      reference += referenceLogLikelihood(m, s);
+    }
+    EXPECT_NEAR(total, best, 1e-9 * std::abs(best)) << name;
+    EXPECT_EQ(rep.bestLogLikelihood(), best) << name;
+    EXPECT_LE(rep.largestDecrease, 1e-9 * std::abs(best)) << name;
+    EXPECT_NEAR(total, reference, 1e-9 * std::abs(reference)) << name;
+    EXPECT_GT(total, rep.logLikelihood.front()) << name;
   }
 }
 

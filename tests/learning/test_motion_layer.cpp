@@ -172,18 +172,22 @@ TEST(MotionLayer, LibraryHoldsTheTwelvePrimitivesInLabelOrder) {
 
 TEST(MotionLayer, RecognizesFreshPeopleOnline) {
   const KnownSummary s = knownMotions(0.0);
-  // Measured 103 / 120 (85.8 %), BELOW the 95 % target: the misses are Home Positioning read as
-  // High Ten (5), Fist Hitting Request as the low-five/fist answers (5), and the answers'
-  // return phases (see the report). Bound at what is measured so a regression fails.
+  // Measured 103 / 120 (85.8 %; final label right in 107 / 120), BELOW the 95 % target: the
+  // misses are Home Positioning read as High Ten, Fist Hitting Request as the low-five/fist
+  // answers, and the answers' return phases (see the report). Bound at what is measured so a
+  // regression fails.
   EXPECT_GE(s.mostAccuracy, 0.85);
+  EXPECT_GE(s.endAccuracy, 0.88);
   EXPECT_LT(s.unknownFrames, 0.01);  // measured 0.0 %
 }
 
 TEST(MotionLayer, RecognizesWithTwentyPercentOfMarkersHidden) {
   const KnownSummary s = knownMotions(0.2);
-  // Measured 103 / 120 (85.8 %), below the 90 % target for the same reasons; hiding markers
-  // costs nothing measurable thanks to the per-observed-element score.
-  EXPECT_GE(s.mostAccuracy, 0.85);
+  // Measured 105 / 120 (87.5 %; final label right in 109 / 120), below the 90 % target for the
+  // same reasons; hiding markers costs nothing measurable thanks to the per-observed-element
+  // score.
+  EXPECT_GE(s.mostAccuracy, 0.87);
+  EXPECT_GE(s.endAccuracy, 0.9);
   EXPECT_LT(s.unknownFrames, 0.01);  // measured 0.0 %
 }
 
@@ -212,12 +216,13 @@ TEST(MotionLayer, MotionsOutsideTheLibraryAreUnknown) {
   const double rate = static_cast<double>(unknown) / static_cast<double>(frames);
   std::printf("sec. 6.2 motions: unknown in %.1f %% of frames, majority unknown in %d / %d clips\n",
               100.0 * rate, majority, clips);
-  // Measured 57.6 % of frames, a majority in 78 / 110 clips: 8 of the 11 motions are unknown in
-  // 65-91 % of their frames (all or nearly all clips), but Left/Right Hand Up&Down are a high
-  // five repeated (the periodic models explain them: 0 %) and the 3-beat conducting is close
-  // to the low-ten poses (18 %).
-  EXPECT_GE(rate, 0.55);
-  EXPECT_GE(majority, 75);
+  // Measured 54.1 % of frames, a majority in 72 / 110 clips: most of the 11 motions are unknown
+  // in most of their frames, but Left/Right Hand Up&Down are a high five repeated (the periodic
+  // models explain them) and the 3-beat conducting is close to the low-ten poses. (57.6 % and
+  // 78 / 110 while EM stopped after 0-2 steps on a forward-pass underflow: the fully trained
+  // models fit their own people more tightly, so their calibrated thresholds are lower.)
+  EXPECT_GE(rate, 0.53);
+  EXPECT_GE(majority, 70);
 }
 
 TEST(MotionLayer, FollowsAChainedStreamWithoutHomePositioning) {
@@ -247,7 +252,7 @@ TEST(MotionLayer, FollowsAChainedStreamWithoutHomePositioning) {
   }
   std::printf("worst switch latency %d frames (%.0f ms)\n", worst,
               1000.0 * worst / library().frameRate());
-  EXPECT_LE(worst, 90);  // measured 84 frames (0.84 s) over 10 people, median ~80
+  EXPECT_LE(worst, 85);  // measured 80 frames (0.80 s) over 10 people, median ~78
 }
 
 TEST(MotionLayer, UpdateDoesNotAllocate) {
@@ -293,10 +298,11 @@ TEST(MotionLayer, SaveAndLoadRoundTrip) {
     std::ifstream in(file);
     text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
-  const std::size_t at = text.find(", quantile: ");  // the first threshold's last digit
-  ASSERT_NE(at, std::string::npos);
-  ASSERT_TRUE(text[at - 1] >= '0' && text[at - 1] <= '9');
-  text[at - 1] = text[at - 1] == '9' ? '8' : static_cast<char>(text[at - 1] + 1);
+  // The first threshold's first fractional digit (a 17th digit may map to the same double).
+  const std::size_t at = text.find('.', text.find("threshold: ")) + 1;
+  ASSERT_NE(at, std::string::npos + 1);
+  ASSERT_TRUE(text[at] >= '0' && text[at] <= '9');
+  text[at] = text[at] == '9' ? '8' : static_cast<char>(text[at] + 1);
   {
     std::ofstream out(file);
     out << text;

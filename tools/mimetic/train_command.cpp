@@ -94,7 +94,7 @@ void run(const TrainArgs& a) {
     std::printf("  iteration %3zu  log P(O|lambda) = %.3f\n", i, report.logLikelihood[i]);
   }
   p.training = {static_cast<int>(data.size()), frames, report.iterations,
-                report.logLikelihood.empty() ? 0.0 : report.logLikelihood.back(), report.converged};
+                report.logLikelihood.empty() ? 0.0 : report.bestLogLikelihood(), report.converged};
   std::printf("%s after %d iterations, log-likelihood %.3f\n",
               report.converged ? "converged" : "NOT converged (iteration limit)", report.iterations,
               p.training.logLikelihood);

@@ -1,8 +1,10 @@
 #include "chain.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 namespace mimetic::hmm::chain {
 namespace {
@@ -34,59 +36,174 @@ Eigen::MatrixXd normalizeRows(const Eigen::MatrixXd& counts,
   return a;
 }
 
-ForwardResult forward(const Eigen::VectorXd& pi, const Eigen::MatrixXd& A,
-                      const Eigen::MatrixXd& logB) {
+namespace {
+
+/// A linear sum below this may have lost terms that underflowed (exp(-745) is 0 in double,
+/// exp(-708) already denormal): it is recomputed in log space. Above it, every term lost to
+/// underflow is below 1e-300 of the sum, so the fast linear path is exact to rounding.
+constexpr double kTiny = 1e-250;
+
+/// The non-zero entries of A with their logs, by target column (forward) and by source row
+/// (backward): the log-space fallback and xi sum over allowed transitions only.
+struct Transitions {
+  std::vector<Index> colStart, colSource, rowStart, rowTarget;
+  std::vector<double> colLogA, rowLogA;
+  explicit Transitions(const Eigen::MatrixXd& A) {
+    const Index n = A.rows();
+    colStart.push_back(0);
+    for (Index j = 0; j < n; ++j) {
+      for (Index i = 0; i < n; ++i) {
+        if (A(i, j) > 0.0) {
+          colSource.push_back(i);
+          colLogA.push_back(std::log(A(i, j)));
+        }
+      }
+      colStart.push_back(static_cast<Index>(colSource.size()));
+    }
+    rowStart.push_back(0);
+    for (Index i = 0; i < n; ++i) {
+      for (Index j = 0; j < n; ++j) {
+        if (A(i, j) > 0.0) {
+          rowTarget.push_back(j);
+          rowLogA.push_back(std::log(A(i, j)));
+        }
+      }
+      rowStart.push_back(static_cast<Index>(rowTarget.size()));
+    }
+  }
+};
+
+/// log sum exp over entries [begin, end) of `logs`(index) + logA; -inf when all are -inf.
+double logSumExp(const std::vector<Index>& index, const std::vector<double>& logA, Index begin,
+                 Index end, const Eigen::VectorXd& logs) {
+  double mx = -kInf;
+  for (Index e = begin; e < end; ++e) {
+    const auto u = static_cast<std::size_t>(e);
+    mx = std::max(mx, logs(index[u]) + logA[u]);
+  }
+  if (!(mx > -kInf)) return -kInf;
+  double sum = 0.0;
+  for (Index e = begin; e < end; ++e) {
+    const auto u = static_cast<std::size_t>(e);
+    sum += std::exp(logs(index[u]) + logA[u] - mx);
+  }
+  return mx + std::log(sum);
+}
+
+/// log sum exp of a vector; -inf when every entry is -inf, NaN if one is.
+double logSumExp(const Eigen::VectorXd& v) {
+  const double mx = v.maxCoeff();
+  if (!std::isfinite(mx)) return v.hasNaN() ? std::numeric_limits<double>::quiet_NaN() : mx;
+  return mx + std::log((v.array() - mx).exp().sum());
+}
+
+/// The forward pass in log space, logAlpha(:, t) = log P(q_t = . | o_1..o_t). Linear
+/// probabilities cannot carry a path that falls more than ~745 nats behind the best and later
+/// wins (states of well-separated Gaussians differ by 10^4 nats per frame): it would underflow
+/// to exactly 0 and be lost for good, under-reporting log P and corrupting the posteriors. Each
+/// step is the scaled linear product A^T exp(a - max a) where that is exact, and a log-sum-exp
+/// over the allowed predecessors where the linear sum is too small to trust.
+ForwardResult forwardInLogSpace(const Eigen::VectorXd& pi, const Eigen::MatrixXd& A,
+                                const Eigen::MatrixXd& logB, const Transitions& tr,
+                                Eigen::MatrixXd& logAlpha) {
   const Index n = pi.size(), t = logB.cols();
   ForwardResult r;
   r.alpha.setZero(n, t);
   r.logScale.setZero(t);
+  logAlpha.setConstant(n, t, -kInf);
   const Eigen::MatrixXd at = A.transpose();
-  Eigen::VectorXd b(n);
+  Eigen::VectorXd v(n), w(n), predicted(n);
   for (Index c = 0; c < t; ++c) {
-    // b_j(o_t) / exp(m_t) with m_t = max_j log b_j(o_t): the largest is 1, none overflows.
-    const double m = logB.col(c).maxCoeff();
-    b = (logB.col(c).array() - m).exp().matrix();
     if (c == 0) {
-      r.alpha.col(0) = pi.cwiseProduct(b);
+      v = logOrMinusInf(pi) + logB.col(0);
     } else {
-      r.alpha.col(c).noalias() = at * r.alpha.col(c - 1);
-      r.alpha.col(c).array() *= b.array();
+      const Eigen::VectorXd& prev = logAlpha.col(c - 1);
+      const double m = prev.maxCoeff();  // in [-log N, 0]: the column is normalized
+      w = (prev.array() - m).exp().matrix();
+      predicted.noalias() = at * w;
+      for (Index j = 0; j < n; ++j) {
+        v(j) = predicted(j) > kTiny
+                   ? std::log(predicted(j)) + m
+                   : logSumExp(tr.colSource, tr.colLogA, tr.colStart[static_cast<std::size_t>(j)],
+                               tr.colStart[static_cast<std::size_t>(j) + 1], prev);
+      }
+      v += logB.col(c);
     }
-    const double scale = r.alpha.col(c).sum();  // (Rabiner eq. 91)
-    if (!(scale > 0.0) || !std::isfinite(m)) {
+    const double scale = logSumExp(v);  // (Rabiner eq. 91) log c_t
+    if (!std::isfinite(scale)) {
       r.logScale(c) = -kInf;
       r.logLikelihood = -kInf;
       return r;
     }
-    r.alpha.col(c) /= scale;
-    r.logScale(c) = std::log(scale) + m;
+    logAlpha.col(c) = v.array() - scale;
+    r.alpha.col(c) = logAlpha.col(c).array().exp().matrix();
+    r.logScale(c) = scale;
   }
   r.logLikelihood = r.logScale.sum();  // (eq. 5) log P(O|λ) = sum_t log c_t
   return r;
 }
 
-Posteriors posteriors(const Eigen::MatrixXd& A, const Eigen::MatrixXd& logB, ForwardResult fwd) {
+}  // namespace
+
+ForwardResult forward(const Eigen::VectorXd& pi, const Eigen::MatrixXd& A,
+                      const Eigen::MatrixXd& logB) {
+  Eigen::MatrixXd logAlpha;
+  return forwardInLogSpace(pi, A, logB, Transitions(A), logAlpha);
+}
+
+Posteriors posteriors(const Eigen::VectorXd& pi, const Eigen::MatrixXd& A,
+                      const Eigen::MatrixXd& logB) {
+  const Transitions tr(A);
+  Eigen::MatrixXd logAlpha;
+  ForwardResult fwd = forwardInLogSpace(pi, A, logB, tr, logAlpha);
   if (!std::isfinite(fwd.logLikelihood)) {
     throw std::domain_error("hmm: the sequence is impossible under the model (log P = -inf)");
   }
   Posteriors p;
   p.fwd = std::move(fwd);
   const Index n = A.rows(), t = logB.cols();
-  p.beta.setOnes(n, t);
+  // Scaled backward variables in log space: log beta_t(i) = log sum_j A(i, j) b_j(o_{t+1})
+  // beta_{t+1}(j) - log c_{t+1}, with the same fast path / fallback as the forward pass.
+  Eigen::MatrixXd logBeta = Eigen::MatrixXd::Zero(n, t);
   p.xiSum.setZero(n, n);
-  Eigen::VectorXd bb(n);
+  Eigen::VectorXd u(n), w(n), back(n);
   for (Index c = t - 2; c >= 0; --c) {
-    // b_j(o_{t+1}) beta_{t+1}(j) / c_{t+1}, with the scale of the forward pass.
-    bb = ((logB.col(c + 1).array() - p.fwd.logScale(c + 1)).exp() * p.beta.col(c + 1).array())
-             .matrix();
-    p.beta.col(c).noalias() = A * bb;
-    p.xiSum.noalias() += (p.fwd.alpha.col(c) * bb.transpose()).cwiseProduct(A);
+    const double logScale = p.fwd.logScale(c + 1);
+    u = logB.col(c + 1) + logBeta.col(c + 1);
+    const double m = u.maxCoeff();
+    if (!(m > -kInf)) {  // cannot happen after a finite forward pass; keeps the column sane
+      logBeta.col(c).setConstant(-kInf);
+      continue;
+    }
+    w = (u.array() - m).exp().matrix();
+    back.noalias() = A * w;
+    for (Index i = 0; i < n; ++i) {
+      const double l = back(i) > kTiny ? std::log(back(i)) + m
+                                       : logSumExp(tr.rowTarget, tr.rowLogA,
+                                                   tr.rowStart[static_cast<std::size_t>(i)],
+                                                   tr.rowStart[static_cast<std::size_t>(i) + 1], u);
+      logBeta(i, c) = l - logScale;
+    }
+    // xi_t(i, j) = alpha_t(i) A(i, j) b_j(o_{t+1}) beta_{t+1}(j) / c_{t+1}, each in [0, 1],
+    // exponentiated from its log so no factor over- or underflows on its own.
+    for (Index i = 0; i < n; ++i) {
+      const double la = logAlpha(i, c);
+      if (!(la > -kInf)) continue;
+      for (Index e = tr.rowStart[static_cast<std::size_t>(i)];
+           e < tr.rowStart[static_cast<std::size_t>(i) + 1]; ++e) {
+        const auto k = static_cast<std::size_t>(e);
+        const Index j = tr.rowTarget[k];
+        p.xiSum(i, j) += std::exp(la + tr.rowLogA[k] + u(j) - logScale);
+      }
+    }
   }
-  p.gamma = p.fwd.alpha.cwiseProduct(p.beta);
+  p.gamma.setZero(n, t);
   for (Index c = 0; c < t; ++c) {
-    const double s = p.gamma.col(c).sum();
-    if (s > 0.0) p.gamma.col(c) /= s;  // 1 up to rounding; renormalized for safety
+    const Eigen::VectorXd g = logAlpha.col(c) + logBeta.col(c);
+    const double s = logSumExp(g);  // 0 up to rounding; renormalized for safety
+    if (std::isfinite(s)) p.gamma.col(c) = (g.array() - s).exp().matrix();
   }
+  p.beta = logBeta.array().exp().matrix();
   return p;
 }
 

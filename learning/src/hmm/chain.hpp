@@ -2,6 +2,9 @@
 // The Markov-chain half of every HMM in the library, shared by the Gaussian and the discrete
 // emissions: given pi, A and the emission log-densities log b_j(o_t) (N x T), the scaled forward
 // and backward passes and Viterbi (Rabiner 1989, sec. III). Private to mimetic::learning.
+// The forward and backward variables are carried in log space (linear products where they are
+// exact, log-sum-exp where a sum underflows): a path that falls far behind (thousands of nats on
+// well-separated Gaussians) and later wins is kept, which linear scaled variables cannot do.
 
 #include <Eigen/Core>
 
@@ -9,13 +12,15 @@
 
 namespace mimetic::hmm::chain {
 
-/// Scaled forward pass; stops with log-likelihood -inf at the first impossible frame.
+/// Scaled forward pass (in log space; `alpha` is its exponential); stops with log-likelihood
+/// -inf at the first impossible frame.
 ForwardResult forward(const Eigen::VectorXd& pi, const Eigen::MatrixXd& A,
                       const Eigen::MatrixXd& logB);
 
-/// Forward-backward from the forward pass `fwd` over the same logB: fills beta, gamma, xiSum.
-/// Throws std::domain_error when the sequence is impossible (fwd.logLikelihood = -inf).
-Posteriors posteriors(const Eigen::MatrixXd& A, const Eigen::MatrixXd& logB, ForwardResult fwd);
+/// Forward-backward in log space over logB: fills fwd, beta, gamma, xiSum. Throws
+/// std::domain_error when the sequence is impossible (log P = -inf).
+Posteriors posteriors(const Eigen::VectorXd& pi, const Eigen::MatrixXd& A,
+                      const Eigen::MatrixXd& logB);
 
 /// Viterbi in log space.
 ViterbiResult viterbi(const Eigen::VectorXd& pi, const Eigen::MatrixXd& A,

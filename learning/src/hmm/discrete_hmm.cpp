@@ -140,7 +140,7 @@ double logLikelihood(const DiscreteHmm& model, const DiscreteSequence& seq) {
 
 Posteriors posteriors(const DiscreteHmm& model, const DiscreteSequence& seq) {
   const Eigen::MatrixXd logB = emissionLogProbabilities(model, seq);
-  return chain::posteriors(model.A, logB, chain::forward(model.pi, model.A, logB));
+  return chain::posteriors(model.pi, model.A, logB);
 }
 
 ViterbiResult viterbi(const DiscreteHmm& model, const DiscreteSequence& seq) {
@@ -222,7 +222,7 @@ DiscreteHmm baumWelch(const DiscreteHmm& initial, const std::vector<DiscreteSequ
   TrainReport local;
   TrainReport& rep = report != nullptr ? *report : local;
   rep = TrainReport{};
-  DiscreteHmm model = initial;
+  DiscreteHmm model = initial, best;
   std::vector<Eigen::MatrixXd> counts(k.size());
   for (int iter = 0;; ++iter) {
     // E-step on λ_iter.
@@ -238,9 +238,19 @@ DiscreteHmm baumWelch(const DiscreteHmm& initial, const std::vector<DiscreteSequ
       first += p.gamma.col(0);
       addEmissionCounts(q, p.gamma, counts);
     }
+    // Keep the best model seen (EM gains at every step up to rounding; a step that loses must
+    // never be what is returned).
+    if (iter == 0 || total > rep.logLikelihood[static_cast<std::size_t>(rep.best)]) {
+      best = model;
+      rep.best = iter;
+    }
     rep.logLikelihood.push_back(total);
     if (iter > 0) {
       const double previous = rep.logLikelihood[rep.logLikelihood.size() - 2];
+      if (total < previous) {
+        rep.decreased = true;
+        rep.largestDecrease = std::max(rep.largestDecrease, previous - total);
+      }
       if (total - previous < options.tolerance * std::abs(previous)) {
         rep.converged = true;
         break;
@@ -259,7 +269,7 @@ DiscreteHmm baumWelch(const DiscreteHmm& initial, const std::vector<DiscreteSequ
     model = std::move(next);
     rep.iterations = iter + 1;
   }
-  return model;
+  return best;
 }
 
 DiscreteHmm train(const std::vector<DiscreteSequence>& sequences,

@@ -177,7 +177,7 @@ double logLikelihood(const GaussianHmm& model, const Sequence& seq) {
 
 Posteriors posteriors(const GaussianHmm& model, const Sequence& seq) {
   const Eigen::MatrixXd logB = emissionLogDensities(model, seq);
-  return chain::posteriors(model.A, logB, chain::forward(model.pi, model.A, logB));
+  return chain::posteriors(model.pi, model.A, logB);
 }
 
 ViterbiResult viterbi(const GaussianHmm& model, const Sequence& seq) {
@@ -347,7 +347,7 @@ GaussianHmm baumWelch(const GaussianHmm& initial, const std::vector<Sequence>& s
   TrainReport local;
   TrainReport& rep = report != nullptr ? *report : local;
   rep = TrainReport{};
-  GaussianHmm model = initial;
+  GaussianHmm model = initial, best;
   EmissionStats st;
   full::SecondMoments moments;
   const bool fullCov = initial.covariance == Covariance::Full;
@@ -367,9 +367,19 @@ GaussianHmm baumWelch(const GaussianHmm& initial, const std::vector<Sequence>& s
       st.add(q, g.centre, p.gamma);
       if (fullCov) moments.add(q, g.centre, p.gamma);
     }
+    // Keep the best model seen: the M-step is the exact (floored) maximizer, so EM gains at
+    // every step up to rounding, but a step that loses must never be what is returned.
+    if (iter == 0 || total > rep.logLikelihood[static_cast<std::size_t>(rep.best)]) {
+      best = model;
+      rep.best = iter;
+    }
     rep.logLikelihood.push_back(total);
     if (iter > 0) {
       const double previous = rep.logLikelihood[rep.logLikelihood.size() - 2];
+      if (total < previous) {
+        rep.decreased = true;
+        rep.largestDecrease = std::max(rep.largestDecrease, previous - total);
+      }
       if (total - previous < options.tolerance * std::abs(previous)) {
         rep.converged = true;
         break;
@@ -388,7 +398,7 @@ GaussianHmm baumWelch(const GaussianHmm& initial, const std::vector<Sequence>& s
     model = std::move(next);
     rep.iterations = iter + 1;
   }
-  return model;
+  return best;
 }
 
 GaussianHmm train(const std::vector<Sequence>& sequences, const TrainOptions& options,

@@ -105,38 +105,6 @@ double quantile(std::vector<double>& v, double q) {
   return (1.0 - f) * v[lo] + f * v[hi];
 }
 
-/// Baum-Welch one M-step at a time, keeping the best model seen. hmm::baumWelch stops at the
-/// first step that does not gain and returns that step's model; on these features the first
-/// step can LOSE likelihood (measured: high_ten 259128 -> 256156, right_hand_high_five 291198
-/// -> 288205; reported as a bug of the EM step), which would leave a model worse than its
-/// uniform-segmentation start. Each call here returns λ_{i+1} with L(λ_i), L(λ_{i+1}).
-hmm::GaussianHmm trainKeepingTheBest(const std::vector<hmm::Sequence>& data,
-                                     const hmm::TrainOptions& options, hmm::TrainReport& report) {
-  hmm::GaussianHmm best = hmm::initializeUniform(data, options);
-  hmm::TrainOptions one = options;
-  one.maxIterations = 1;
-  one.tolerance = 0.0;
-  report = hmm::TrainReport{};
-  for (int i = 0; i < options.maxIterations; ++i) {
-    hmm::TrainReport step;
-    hmm::GaussianHmm next = hmm::baumWelch(best, data, one, &step);
-    if (report.logLikelihood.empty()) report.logLikelihood.push_back(step.logLikelihood.front());
-    const double before = step.logLikelihood.front(), after = step.logLikelihood.back();
-    if (step.iterations < 1 || !(after > before)) {
-      report.converged = true;  // no gain: keep λ_i
-      break;
-    }
-    best = std::move(next);
-    report.logLikelihood.push_back(after);
-    report.iterations = i + 1;
-    if (after - before < options.tolerance * std::abs(before)) {
-      report.converged = true;
-      break;
-    }
-  }
-  return best;
-}
-
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -196,13 +164,12 @@ MotionPrimitiveLibrary MotionPrimitiveLibrary::train(const MotionLibraryOptions&
     }
     hmm::TrainReport report;
     try {
-      p.hmm = trainKeepingTheBest(data, to, report);
+      p.hmm = hmm::train(data, to, &report);  // the best model EM saw (report.best)
     } catch (const std::exception& e) {
       throw std::runtime_error("motion library: training " + p.name + " failed: " + e.what());
     }
     p.training = {static_cast<int>(data.size()), frames, report.iterations,
-                  report.logLikelihood.empty() ? 0.0 : report.logLikelihood.back(),
-                  report.converged};
+                  report.bestLogLikelihood(), report.converged};
     lib.labels_.push_back(motionLabel(m));
     lib.models_.push_back(p.hmm);
     lib.primitives_.push_back(std::move(p));

@@ -99,10 +99,11 @@ struct DiscreteTrainOptions {
 DiscreteHmm initializeUniform(const std::vector<DiscreteSequence>& sequences,
                               const DiscreteTrainOptions& options);
 
-/// Baum-Welch (EM with scaling) from `initial` over all sequences; uses options.maxIterations
-/// and options.tolerance only (the model fixes states, topology and alphabets). The topology
-/// mask is kept; a state or stream without posterior mass keeps its previous parameters. Never
-/// decreases the summed log-likelihood. `report` (if given) is filled as for GaussianHmm.
+/// Baum-Welch (EM, forward-backward in log space) from `initial` over all sequences; uses
+/// options.maxIterations and options.tolerance only (the model fixes states, topology and
+/// alphabets). The topology mask is kept; a state or stream without posterior mass keeps its
+/// previous parameters. Never decreases the summed log-likelihood (up to rounding) and returns
+/// the best model evaluated. `report` (if given) is filled as for GaussianHmm.
 /// Throws std::invalid_argument on an invalid model, no sequences, a mismatched sequence or
 /// negative maxIterations/tolerance; std::domain_error if a sequence is impossible under a model.
 DiscreteHmm baumWelch(const DiscreteHmm& initial, const std::vector<DiscreteSequence>& sequences,

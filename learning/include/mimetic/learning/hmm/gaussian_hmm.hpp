@@ -82,7 +82,8 @@ struct Sequence {
 Eigen::MatrixXd emissionLogDensities(const GaussianHmm& model, const Sequence& seq);
 
 /// Scaled forward variables: alpha.col(t) = P(q_t = . | o_1..o_t) (sums to 1) and
-/// logScale(t) = log P(o_t | o_1..o_{t-1}), so logLikelihood = sum(logScale).
+/// logScale(t) = log P(o_t | o_1..o_{t-1}), so logLikelihood = sum(logScale). Computed in log
+/// space, so a state path far behind (alpha below 1e-308, shown as 0) is still carried.
 struct ForwardResult {
   Eigen::MatrixXd alpha;       ///< N x T
   Eigen::VectorXd logScale;    ///< T
@@ -97,7 +98,10 @@ double logLikelihood(const GaussianHmm& model, const Sequence& seq);
 /// Scaled backward variables with the forward pass's scales; gamma = state posteriors.
 struct Posteriors {
   ForwardResult fwd;
-  Eigen::MatrixXd beta;   ///< N x T, scaled
+  /// N x T, scaled: beta_t(i) = P(o_{t+1}..o_T | q_t = i, λ) / P(o_{t+1}..o_T | o_1..o_t, λ).
+  /// Computed in log space and exponentiated: +inf where a state the forward pass finds
+  /// (nearly) impossible would explain the rest far better; use gamma and xiSum.
+  Eigen::MatrixXd beta;
   Eigen::MatrixXd gamma;  ///< N x T, P(q_t = j | O, λ), columns sum to 1
   /// N x N, sum over t of P(q_t = i, q_{t+1} = j | O, λ)
   Eigen::MatrixXd xiSum;
@@ -132,10 +136,24 @@ struct TrainOptions {
 
 struct TrainReport {
   /// log P(O|λ_i) summed over the sequences for each evaluated model λ_0 (the initial one) ...
-  /// λ_k (the returned one).
+  /// λ_k (the last one); k = iterations. The returned model is λ_best.
   std::vector<double> logLikelihood;
   int iterations = 0;  ///< M-steps done
+  /// Stopped because a step gained less than tolerance * |L| (a loss included), not at the
+  /// iteration limit.
   bool converged = false;
+  /// Index in logLikelihood of the returned model: the first with the largest log-likelihood.
+  /// EM gains at every step, so this is the last one unless a step lost (then the one before).
+  int best = 0;
+  /// Some step lowered the summed log-likelihood. The M-step is the exact maximizer, so only
+  /// rounding can do this (largestDecrease then ~1e-12 of |L|); training stops at it.
+  bool decreased = false;
+  double largestDecrease = 0.0;  ///< the largest L_{i-1} - L_i seen (0 if none) [nats]
+
+  /// log P(O|λ_best), the returned model's summed log-likelihood (0 if nothing was evaluated).
+  double bestLogLikelihood() const noexcept {
+    return logLikelihood.empty() ? 0.0 : logLikelihood[static_cast<std::size_t>(best)];
+  }
 };
 
 /// Uniform segmentation: frame t of a sequence of length T belongs to state floor(t N / T);
@@ -146,9 +164,13 @@ struct TrainReport {
 /// dimensions, bad options or a dimension never observed.
 GaussianHmm initializeUniform(const std::vector<Sequence>& sequences, const TrainOptions& options);
 
-/// Baum-Welch (EM with scaling) from `initial` over all sequences; the topology mask is kept, the
-/// variance floor applied. Never decreases the summed log-likelihood. Throws std::domain_error if
-/// a sequence is impossible under a model.
+/// Baum-Welch (EM, forward-backward in log space) from `initial` over all sequences; the
+/// topology mask is kept, the variance floor applied (max(estimate, floor) per dimension, with
+/// the floor fixed from the training data: the exact constrained maximizer, so EM stays
+/// monotone). Never decreases the summed log-likelihood from one step to the next (up to
+/// rounding, reported in `report`), stops at the first step that gains less than the tolerance,
+/// and returns the best model evaluated (report->best). Throws std::domain_error if a sequence is
+/// impossible under a model.
 GaussianHmm baumWelch(const GaussianHmm& initial, const std::vector<Sequence>& sequences,
                       const TrainOptions& options, TrainReport* report = nullptr);
 
