@@ -25,6 +25,7 @@ add_library(mimetic_learning
   src/interaction/paper_interactions.cpp
   src/interaction/motion_layer.cpp
   src/interaction/interaction_tracker.cpp
+  src/interaction/rest_detector.cpp
   src/hmm/chain.cpp
   src/hmm/gaussian_hmm.cpp
   src/hmm/full_covariance.cpp
