@@ -32,7 +32,7 @@ RestDetector::RestDetector(const mocap::MarkerSet& set, const RestOptions& optio
   lh_ = featureOffset(set, "l_hand");
   rs_ = featureOffset(set, "r_shoulder");
   ls_ = featureOffset(set, "l_shoulder");
-  ring_.assign(static_cast<std::size_t>(options.window * dims_),
+  ring_.assign(static_cast<std::size_t>(options.window) * static_cast<std::size_t>(dims_),
                std::numeric_limits<double>::quiet_NaN());
 }
 
@@ -68,7 +68,8 @@ bool RestDetector::update(const double* values, const std::uint8_t* mask) noexce
   for (int i = mocap::kBaseFeatureDims; i < dims_; ++i) {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (int k = 0; k < options_.window; ++k) {
-      const double v = ring_[static_cast<std::size_t>(k * dims_ + i)];
+      const double v = ring_[static_cast<std::size_t>(k) * static_cast<std::size_t>(dims_) +
+                             static_cast<std::size_t>(i)];
       if (!std::isfinite(v)) continue;
       lo = std::min(lo, v);
       hi = std::max(hi, v);
