@@ -88,7 +88,8 @@ if(CLANG_TIDY AND RUN_CLANG_TIDY)
   add_custom_target(tidy COMMAND ${RUN_CLANG_TIDY} -clang-tidy-binary ${CLANG_TIDY}
     -p ${CMAKE_BINARY_DIR} -j ${MIMETIC_TIDY_JOBS} -quiet
     "^${CMAKE_SOURCE_DIR}/(control|learning|hal|firmware|tools)/.*[.]cpp$"
-    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} COMMENT "clang-tidy check (${MIMETIC_TIDY_JOBS} jobs)")
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} COMMENT "clang-tidy check (${MIMETIC_TIDY_JOBS} jobs)"
+    VERBATIM)
 elseif(CLANG_TIDY)
   set(MIMETIC_TIDY_SOURCES ${MIMETIC_ALL_SOURCES})
   list(FILTER MIMETIC_TIDY_SOURCES INCLUDE REGEX "\\.cpp$")
