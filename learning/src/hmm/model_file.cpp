@@ -21,11 +21,8 @@ namespace {
 constexpr const char* kChecksumKey = "checksum: ";
 constexpr const char* kChecksumPrefix = "fnv1a64:";
 
-// 17 significant digits: the shortest width that always round-trips a double exactly.
 std::string number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  return exactNumber(v);
 }
 
 template <typename Vector>
@@ -136,20 +133,6 @@ std::string canonicalBody(const MotionPrimitive& p) {
   s += "    rotation:\n";
   for (int r = 0; r < 3; ++r) s += "      - " + list(p.initialBase.R.row(r)) + "\n";
   return s;
-}
-
-std::string checksumText(std::string_view body) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%s%016" PRIx64, kChecksumPrefix, fnv1a64(body));
-  return buf;
-}
-
-std::string readText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path, "", "cannot open the file");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw ConfigError(path, "", "cannot read the file");
-  return text;
 }
 
 /// A complete file ends with its checksum line (and a newline): anything cut short does not.
@@ -266,6 +249,26 @@ bool isValidModelName(std::string_view name) noexcept {
   return validName(name);
 }
 
+std::string checksumText(std::string_view body) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%s%016" PRIx64, kChecksumPrefix, fnv1a64(body));
+  return buf;
+}
+
+std::string exactNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::string readTextFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path, "", "cannot open the file");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw ConfigError(path, "", "cannot read the file");
+  return text;
+}
+
 std::uint64_t fnv1a64(std::string_view bytes) noexcept {
   std::uint64_t h = 0xcbf29ce484222325ULL;
   for (char c : bytes) {
@@ -326,7 +329,7 @@ void saveMotionPrimitive(const MotionPrimitive& primitive, const std::string& pa
 }
 
 MotionPrimitive loadMotionPrimitive(const std::string& path) {
-  const std::string text = readText(path);
+  const std::string text = readTextFile(path);
   if (text.empty()) throw ConfigError(path, "", "the file is empty");
   const bool complete = endsWithChecksumLine(text);
   const YamlNode root = [&] {

@@ -27,7 +27,6 @@ using Index = Eigen::Index;
 constexpr const char* kLibrarySchema = "mimetic-motion-library/1";
 constexpr const char* kLibraryFile = "motion_library.yaml";
 constexpr const char* kPrimitiveFolder = "primitives";
-constexpr const char* kChecksumPrefix = "fnv1a64:";
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("motion library: " + what);
@@ -50,18 +49,6 @@ mocap::FeatureSequence performance(mocap::Motion m, unsigned seed) {
                                 markerSet());
 }
 
-std::string number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-std::string checksumText(const std::string& body) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%s%016" PRIx64, kChecksumPrefix, hmm::fnv1a64(body));
-  return buf;
-}
-
 /// The sidecar's canonical body (everything but the checksum line).
 std::string libraryBody(const std::vector<mocap::Motion>& motions,
                         const std::vector<ThresholdCalibration>& cal, int decimation,
@@ -69,24 +56,17 @@ std::string libraryBody(const std::vector<mocap::Motion>& motions,
   std::string s = std::string("schema: ") + kLibrarySchema + "\n";
   s += "decimation: " + std::to_string(decimation) + "\n";
   s += "online: {window: " + std::to_string(online.window) +
-       ", restart_probability: " + number(online.restartProbability) + "}\n";
+       ", restart_probability: " + hmm::exactNumber(online.restartProbability) + "}\n";
   s += "models:  # label = index in mocap::interactionMotions(); scores in nats per element\n";
   for (std::size_t m = 0; m < motions.size(); ++m) {
     const ThresholdCalibration& c = cal[m];
     s += "  - {motion: \"" + std::string(mocap::motionName(motions[m])) +
          "\", label: " + std::to_string(motionLabel(motions[m])) +
-         ", threshold: " + number(c.threshold) + ", quantile: " + number(c.quantile) +
-         ", median: " + number(c.median) + ", frames: " + std::to_string(c.frames) + "}\n";
+         ", threshold: " + hmm::exactNumber(c.threshold) +
+         ", quantile: " + hmm::exactNumber(c.quantile) + ", median: " + hmm::exactNumber(c.median) +
+         ", frames: " + std::to_string(c.frames) + "}\n";
   }
   return s;
-}
-
-std::string readText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path, "", "cannot open the file");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw ConfigError(path, "", "cannot read the file");
-  return text;
 }
 
 int readInt(const YamlNode& node, int min, int max) {
@@ -238,13 +218,13 @@ void MotionPrimitiveLibrary::save(const std::string& dir) const {
   }
   const std::string body = libraryBody(motions_, calibration_, decimation_, online_);
   writeFileAtomically((fs::path(dir) / kLibraryFile).string(),
-                      body + "checksum: \"" + checksumText(body) + "\"\n");
+                      body + "checksum: \"" + hmm::checksumText(body) + "\"\n");
 }
 
 MotionPrimitiveLibrary MotionPrimitiveLibrary::load(const std::string& dir) {
   namespace fs = std::filesystem;
   const std::string path = (fs::path(dir) / kLibraryFile).string();
-  const YamlNode root = YamlNode::loadString(readText(path), path);
+  const YamlNode root = YamlNode::loadString(hmm::readTextFile(path), path);
   if (!root.isMap()) root.fail(std::string("expected a map with schema: ") + kLibrarySchema);
   const YamlNode schema = root.at("schema");
   if (schema.asString() != kLibrarySchema) {
@@ -289,7 +269,7 @@ MotionPrimitiveLibrary MotionPrimitiveLibrary::load(const std::string& dir) {
   }
   const YamlNode checksum = root.at("checksum");
   const std::string actual =
-      checksumText(libraryBody(lib.motions_, lib.calibration_, lib.decimation_, lib.online_));
+      hmm::checksumText(libraryBody(lib.motions_, lib.calibration_, lib.decimation_, lib.online_));
   if (checksum.asString() != actual) {
     checksum.fail("checksum mismatch: the file says " + checksum.asString() +
                   " but its content hashes to " + actual + " (the file was edited or corrupted)");

@@ -94,6 +94,13 @@ bool isValidModelName(std::string_view name) noexcept;
 
 /// FNV-1a 64-bit hash of `bytes`.
 std::uint64_t fnv1a64(std::string_view bytes) noexcept;
+/// "fnv1a64:" and the hash of `body` in 16 hex digits: the checksum line's value, shared by
+/// every project file that guards its body this way (model files, the motion library sidecar).
+std::string checksumText(std::string_view body);
+/// A double in 17 significant digits: the shortest width that always round-trips exactly.
+std::string exactNumber(double v);
+/// The whole file as text. Throws ConfigError naming the path when it cannot be opened or read.
+std::string readTextFile(const std::string& path);
 
 /// The full file text (canonical body + checksum line). Does not validate the model, so tests
 /// can build files that are well-formed but hold an invalid model; saveMotionPrimitive does.
