@@ -236,4 +236,21 @@ ViterbiResult viterbi(const Eigen::VectorXd& pi, const Eigen::MatrixXd& A,
   return r;
 }
 
+bool recordIteration(TrainReport& report, int iter, double total, double tolerance, bool& isBest) {
+  isBest = iter == 0 || total > report.logLikelihood[static_cast<std::size_t>(report.best)];
+  if (isBest) report.best = iter;
+  report.logLikelihood.push_back(total);
+  if (iter == 0) return false;
+  const double previous = report.logLikelihood[report.logLikelihood.size() - 2];
+  if (total < previous) {
+    report.decreased = true;
+    report.largestDecrease = std::max(report.largestDecrease, previous - total);
+  }
+  if (total - previous < tolerance * std::abs(previous)) {
+    report.converged = true;
+    return true;
+  }
+  return false;
+}
+
 }  // namespace mimetic::hmm::chain

@@ -36,4 +36,11 @@ Eigen::MatrixXd normalizeRows(const Eigen::MatrixXd& counts,
 /// log(p) elementwise, -inf where p <= 0.
 Eigen::MatrixXd logOrMinusInf(const Eigen::MatrixXd& p);
 
+/// The bookkeeping of one Baum-Welch iteration, shared by both emission kinds: records the
+/// E-step's summed log-likelihood `total` of iteration `iter` in `report` (the best iteration,
+/// a decrease and its size, convergence at the relative gain `tolerance`). `isBest` says whether
+/// the current model is the best seen (the caller keeps it: a step that loses must never be what
+/// is returned). Returns true when EM has converged and must stop.
+bool recordIteration(TrainReport& report, int iter, double total, double tolerance, bool& isBest);
+
 }  // namespace mimetic::hmm::chain

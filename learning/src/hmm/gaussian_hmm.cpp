@@ -367,24 +367,12 @@ GaussianHmm baumWelch(const GaussianHmm& initial, const std::vector<Sequence>& s
       st.add(q, g.centre, p.gamma);
       if (fullCov) moments.add(q, g.centre, p.gamma);
     }
-    // Keep the best model seen: the M-step is the exact (floored) maximizer, so EM gains at
-    // every step up to rounding, but a step that loses must never be what is returned.
-    if (iter == 0 || total > rep.logLikelihood[static_cast<std::size_t>(rep.best)]) {
-      best = model;
-      rep.best = iter;
-    }
-    rep.logLikelihood.push_back(total);
-    if (iter > 0) {
-      const double previous = rep.logLikelihood[rep.logLikelihood.size() - 2];
-      if (total < previous) {
-        rep.decreased = true;
-        rep.largestDecrease = std::max(rep.largestDecrease, previous - total);
-      }
-      if (total - previous < options.tolerance * std::abs(previous)) {
-        rep.converged = true;
-        break;
-      }
-    }
+    // The M-step is the exact (floored) maximizer, so EM gains at every step up to rounding;
+    // the best model seen is what is returned.
+    bool isBest = false;
+    const bool converged = chain::recordIteration(rep, iter, total, options.tolerance, isBest);
+    if (isBest) best = model;
+    if (converged) break;
     if (iter == options.maxIterations) break;
     // M-step: λ_{iter+1}. Entries outside the topology get no count and stay exactly 0.
     GaussianHmm next;
