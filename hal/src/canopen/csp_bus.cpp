@@ -92,17 +92,17 @@ void CspBus::latch(Drive& d, std::uint16_t bit, std::uint64_t nowNs) noexcept {
 }
 
 bool CspBus::onFrame(const can::CanFrame& frame, std::uint64_t nowNs) noexcept {
+  const CobId cob = classifyCobId(frame.extended ? 0xFFFFFFFFu : frame.id);
+  if (!frame.error &&
+      (cob.kind == CobKind::Unknown || cob.kind == CobKind::Nmt || cob.kind == CobKind::Sync)) {
+    return false;  // not ours: the caller routes it further
+  }
   ++counters_.framesReceived;
   if (frame.error) {
     ++counters_.errorFrames;
     return true;
   }
-  const CobId cob = classifyCobId(frame.extended ? 0xFFFFFFFFu : frame.id);
   const std::int16_t index = cob.node < driveOfNode_.size() ? driveOfNode_[cob.node] : -1;
-  if (cob.kind == CobKind::Unknown || cob.kind == CobKind::Nmt || cob.kind == CobKind::Sync) {
-    --counters_.framesReceived;  // not ours: the caller routes it further
-    return false;
-  }
   if (index < 0) {
     ++counters_.unexpectedFrames;
     return true;
