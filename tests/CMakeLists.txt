@@ -186,6 +186,7 @@ set_tests_properties(cli.imitate_bad_robot PROPERTIES LABELS unit WILL_FAIL TRUE
 mimetic_add_test(test_robot_io unit hal/test_robot_io.cpp)
 target_link_libraries(test_robot_io PRIVATE mimetic::hal mimetic::plant)
 add_subdirectory(plant)  # the CAN device emulator (tools/plant)
+add_subdirectory(firmware)  # the firmware runtime (issue 9)
 add_subdirectory(hil)  # label hil: SocketCAN on vcan inside user-mode Linux (tests/hil/run-in-uml.sh)
 if(MIMETIC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
