@@ -11,6 +11,7 @@ packages=(
   gnuplot-nox
   libghmm-dev liblapacke-dev python3-pomegranate python3-numpy
   user-mode-linux kmod iproute2 can-utils
+  socat picocom rt-tests systemd fakeroot
 )
 
 missing=()
