@@ -125,6 +125,7 @@ mimetic_add_test(test_interaction unit
   learning/test_motion_layer.cpp
   learning/test_interaction_tracker.cpp
   learning/test_rest_detector.cpp
+  learning/test_active_involvement.cpp
 )
 target_link_libraries(test_interaction PRIVATE mimetic::learning)
 target_link_libraries(test_contact PRIVATE mimetic::learning)

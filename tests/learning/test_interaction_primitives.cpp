@@ -22,7 +22,10 @@ using test::trainedLibrary;
 
 TEST(InteractionPrimitives, EveryInteractionIsRecognizedFromThePartnersLabelsAlone) {
   const InteractionLibrary lib = trainedLibrary();
-  ASSERT_EQ(lib.models().size(), 8U);
+  // 8 interactions; the four request/answer interactions have a variant per role order.
+  ASSERT_EQ(lib.names().size(), 8U);
+  ASSERT_EQ(lib.models().size(), 12U);
+  ASSERT_EQ(lib.variantInteraction().size(), 12U);
   std::mt19937 rng(99);
   int right = 0, total = 0;
   for (std::size_t i = 1; i < paperInteractions().size(); ++i) {  // Home is tested below

@@ -1,7 +1,9 @@
 #include "mimetic/learning/interaction/interaction_primitives.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <stdexcept>
 
 namespace mimetic::interaction {
@@ -43,6 +45,23 @@ void floorEmissions(hmm::DiscreteHmm& m, double floor) {
   }
 }
 
+// The robot's action in an episode: its most frequent label other than Home (Home when it
+// never leaves home). Episodes of one interaction with the same action form one variant.
+int robotAction(const Episode& e, int home) {
+  std::map<int, int> counts;
+  for (int l : e.robot) {
+    if (l != home && l != DiscreteSequence::kMissing) ++counts[l];
+  }
+  int best = home, most = 0;
+  for (const auto& [label, n] : counts) {
+    if (n > most) {
+      most = n;
+      best = label;
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 InteractionLibrary InteractionLibrary::train(const std::vector<std::string>& names,
@@ -73,18 +92,23 @@ InteractionLibrary InteractionLibrary::train(const std::vector<std::string>& nam
     if (episodes[i].empty()) {
       throw std::invalid_argument("interaction '" + names[i] + "': no episodes to train from");
     }
-    std::vector<DiscreteSequence> seqs;
-    for (const Episode& e : episodes[i]) seqs.push_back(toSequence(e, names[i], labels));
-    hmm::DiscreteHmm m = hmm::train(seqs, o);  // step 3: EM (Rabiner 1989)
-    floorEmissions(m, options.emissionFloor);
-    lib.models_.push_back(std::move(m));
+    std::map<int, std::vector<DiscreteSequence>> variants;  // by the robot's action
+    for (const Episode& e : episodes[i]) {
+      variants[robotAction(e, homeLabel)].push_back(toSequence(e, names[i], labels));
+    }
+    for (const auto& [action, seqs] : variants) {
+      hmm::DiscreteHmm m = hmm::train(seqs, o);  // step 3: EM (Rabiner 1989)
+      floorEmissions(m, options.emissionFloor);
+      lib.models_.push_back(std::move(m));
+      lib.variantOf_.push_back(static_cast<int>(i));
+    }
   }
   double most = -1.0;
-  for (std::size_t i = 0; i < lib.models_.size(); ++i) {
-    const double mass = lib.models_[i].emissions[kRobotStream].row(homeLabel).mean();
+  for (std::size_t v = 0; v < lib.models_.size(); ++v) {
+    const double mass = lib.models_[v].emissions[kRobotStream].row(homeLabel).mean();
     if (mass > most) {
       most = mass;
-      lib.homeInteraction_ = static_cast<int>(i);
+      lib.homeInteraction_ = lib.variantOf_[v];
     }
   }
   return lib;
@@ -93,7 +117,7 @@ InteractionLibrary InteractionLibrary::train(const std::vector<std::string>& nam
 InteractionDecision InteractionLibrary::decide(std::span<const int> partnerLabels) const {
   InteractionDecision d;
   const int T = static_cast<int>(partnerLabels.size());
-  d.logLikelihoods = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(models_.size()),
+  d.logLikelihoods = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(names_.size()),
                                                -std::numeric_limits<double>::infinity());
   if (T == 0) return d;
   DiscreteSequence s;
@@ -106,10 +130,16 @@ InteractionDecision InteractionLibrary::decide(std::span<const int> partnerLabel
     }
     s.symbols(kPartnerStream, t) = l;  // the robot stream and the correspondence stay missing
   }
+  // (eq. 5) per variant; an interaction scores as its best variant.
   std::vector<hmm::ForwardResult> fwd;
-  for (std::size_t m = 0; m < models_.size(); ++m) {
-    fwd.push_back(hmm::forward(models_[m], s));
-    d.logLikelihoods[static_cast<Eigen::Index>(m)] = fwd.back().logLikelihood;  // (eq. 5)
+  std::vector<std::size_t> bestVariant(names_.size(), 0);
+  for (std::size_t v = 0; v < models_.size(); ++v) {
+    fwd.push_back(hmm::forward(models_[v], s));
+    const auto i = static_cast<Eigen::Index>(variantOf_[v]);
+    if (fwd.back().logLikelihood > d.logLikelihoods[i]) {
+      d.logLikelihoods[i] = fwd.back().logLikelihood;
+      bestVariant[static_cast<std::size_t>(i)] = v;
+    }
   }
   d.logLikelihoods.maxCoeff(&d.interaction);
   double second = -std::numeric_limits<double>::infinity();
@@ -119,8 +149,9 @@ InteractionDecision InteractionLibrary::decide(std::span<const int> partnerLabel
   d.margin = d.logLikelihoods[d.interaction] - second;
 
   // Decoding (sec. 4.6) from the filtered state distribution at the last frame.
-  const hmm::DiscreteHmm& model = models_[static_cast<std::size_t>(d.interaction)];
-  const Eigen::VectorXd alpha = fwd[static_cast<std::size_t>(d.interaction)].alpha.col(T - 1);
+  const std::size_t variant = bestVariant[static_cast<std::size_t>(d.interaction)];
+  const hmm::DiscreteHmm& model = models_[variant];
+  const Eigen::VectorXd alpha = fwd[variant].alpha.col(T - 1);
   const Eigen::VectorXd robot = model.emissions[kRobotStream] * alpha;
   const Eigen::VectorXd corr = model.emissions[kCorrespondenceStream] * alpha;
   if (partnerLabels.back() == home_) {

@@ -1,6 +1,8 @@
 #include "mimetic/learning/interaction/interaction_tracker.hpp"
 
 #include <algorithm>
+#include <cstddef>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -10,10 +12,11 @@ InteractionTracker::InteractionTracker(const InteractionLibrary& library,
                                        const TrackerOptions& options)
     : lib_(library), options_(options) {
   if (options.decisionFrames < 1 || options.leadInFrames < 0 || options.maxSegmentFrames < 1 ||
-      options.homeFramesToRest < 1) {
+      options.homeFramesToRest < 1 || options.maxWaitFrames < 0 || options.maxWindows < 1 ||
+      !(options.minMargin >= 0.0)) {
     throw std::invalid_argument(
-        "interaction tracker: decisionFrames, maxSegmentFrames and homeFramesToRest must be >= 1, "
-        "leadInFrames >= 0");
+        "interaction tracker: decisionFrames, maxSegmentFrames, homeFramesToRest and maxWindows "
+        "must be >= 1, leadInFrames, maxWaitFrames and minMargin >= 0");
   }
   reset();
 }
@@ -21,24 +24,92 @@ InteractionTracker::InteractionTracker(const InteractionLibrary& library,
 void InteractionTracker::reset() {
   decision_ = {};
   decision_.robotLabel = lib_.homeLabel();
-  segment_.clear();
-  segmentLabel_ = -1;
+  action_.clear();
+  changes_.clear();
+  actionStart_ = 0;
+  acting_ = false;
   homeRun_ = 0;
-  candidate_ = -1;
-  candidateRun_ = 0;
+  lastAction_ = -1;
+  run_ = 0;
+  waited_ = 0;
   frame_ = 0;
 }
 
-void InteractionTracker::startSegment(int label) {
-  segment_.clear();
-  candidate_ = -1;
-  candidateRun_ = 0;
-  segmentLabel_ = label;
+void InteractionTracker::toRest(StrategyDecision::Kind kind) {
+  acting_ = false;
+  action_.clear();
+  changes_.clear();
+  lastAction_ = -1;
+  run_ = 0;
+  waited_ = 0;
   decision_ = {};
-  decision_.kind = StrategyDecision::Kind::Pending;
+  decision_.kind = kind;
   decision_.robotLabel = lib_.homeLabel();
   decision_.segmentStart = frame_;
   decision_.changed = true;
+}
+
+void InteractionTracker::appendAction(int label) {
+  action_.push_back(label);
+  if (static_cast<int>(action_.size()) > options_.maxSegmentFrames) {
+    action_.erase(action_.begin());
+    ++actionStart_;
+    while (!changes_.empty() && changes_.front() < actionStart_) changes_.erase(changes_.begin());
+  }
+}
+
+InteractionDecision InteractionTracker::decideFrames(long from, long to) const {
+  std::vector<int> window(static_cast<std::size_t>(options_.leadInFrames), lib_.homeLabel());
+  window.insert(window.end(), action_.begin() + (from - actionStart_),
+                action_.begin() + (to - actionStart_));
+  return lib_.decide(window);
+}
+
+InteractionTracker::WindowChoice InteractionTracker::bestWindow() const {
+  const long end = actionStart_ + static_cast<long>(action_.size());
+  WindowChoice best;
+  // One interaction over all the frames of the action.
+  const InteractionDecision whole = decideFrames(actionStart_, end);
+  double bestScore = whole.logLikelihoods.maxCoeff();
+  best.decision = whole;
+  best.start = actionStart_;
+  // Or a split at one of the latest label changes (a short-cut), at a cost.
+  const auto first =
+      changes_.size() - std::min(changes_.size(), static_cast<std::size_t>(options_.maxWindows));
+  for (std::size_t k = first; k < changes_.size(); ++k) {
+    const long at = changes_[k];
+    if (at <= actionStart_) continue;
+    const InteractionDecision after = decideFrames(at, end);
+    if (after.interaction == lib_.homeInteraction()) continue;
+    const double score = decideFrames(actionStart_, at).logLikelihoods.maxCoeff() +
+                         after.logLikelihoods.maxCoeff() - options_.splitPenalty;
+    if (score > bestScore) {
+      bestScore = score;
+      best.decision = after;
+      best.start = at;
+    }
+  }
+  // Home Positioning while the person acts: too early to tell.
+  best.valid =
+      best.decision.interaction >= 0 && best.decision.interaction != lib_.homeInteraction();
+  return best;
+}
+
+void InteractionTracker::commit(const WindowChoice& c) {
+  decision_.kind = StrategyDecision::Kind::Act;
+  decision_.interaction = c.decision.interaction;
+  decision_.robotLabel = c.decision.robotLabel;
+  decision_.correspondence = c.decision.correspondence;
+  decision_.margin = c.decision.margin;
+  decision_.segmentStart = c.start;
+  decision_.decidedAt = frame_;
+  decision_.changed = true;
+  waited_ = 0;
+  // A short-cut: the frames before it belonged to the last interaction and are done with.
+  const auto drop = static_cast<std::ptrdiff_t>(c.start - actionStart_);
+  action_.erase(action_.begin(), action_.begin() + drop);
+  actionStart_ = c.start;
+  while (!changes_.empty() && changes_.front() <= actionStart_) changes_.erase(changes_.begin());
 }
 
 const StrategyDecision& InteractionTracker::update(int label) {
@@ -51,70 +122,46 @@ const StrategyDecision& InteractionTracker::update(int label) {
   const int home = lib_.homeLabel();
   if (label == home) {
     ++homeRun_;
-    candidateRun_ = 0;
-    candidate_ = -1;
-    if (segmentLabel_ >= 0 && homeRun_ < options_.homeFramesToRest) {
-      segment_.push_back(label);  // a short dip: still the same action
+    if (acting_ && homeRun_ < options_.homeFramesToRest) {
+      appendAction(label);  // a short dip: still the same action
     } else if (decision_.kind != StrategyDecision::Kind::Rest) {
-      segmentLabel_ = -1;
-      segment_.clear();
-      const long start = frame_;
-      decision_ = {};
-      decision_.robotLabel = home;
-      decision_.segmentStart = start;
-      decision_.changed = true;
+      toRest(StrategyDecision::Kind::Rest);
     }
   } else if (label == kUnknownLabel) {
     homeRun_ = 0;
     if (decision_.kind != StrategyDecision::Kind::Unknown) {
-      segmentLabel_ = -1;
-      segment_.clear();
-      decision_ = {};
-      decision_.kind = StrategyDecision::Kind::Unknown;
-      decision_.robotLabel = home;
-      decision_.segmentStart = frame_;
-      decision_.changed = true;
+      toRest(StrategyDecision::Kind::Unknown);
     }
   } else {
     homeRun_ = 0;
-    if (segmentLabel_ < 0) {
-      startSegment(label);  // an action after rest or an unknown motion
-    } else if (label != segmentLabel_ && decision_.kind == StrategyDecision::Kind::Pending) {
-      segmentLabel_ = label;  // undecided: the segment is named by its latest label
-    } else if (label != segmentLabel_) {
-      // Another action label: a short-cut to the next interaction, or a misrecognized frame.
-      // A new segment starts once the new label has lasted decisionFrames frames; until then
-      // the frame counts as part of the current action (the HMMs tolerate a few wrong labels).
-      candidateRun_ = label == candidate_ ? candidateRun_ + 1 : 1;
-      candidate_ = label;
-      if (candidateRun_ >= options_.decisionFrames) {
-        const int run = candidateRun_;
-        startSegment(label);
-        segment_.assign(static_cast<std::size_t>(run - 1), label);
-        decision_.segmentStart = frame_ - (run - 1);
+    if (!acting_) {  // an action after rest or an unknown motion
+      toRest(StrategyDecision::Kind::Pending);
+      acting_ = true;
+      actionStart_ = frame_;
+    }
+    if (label != lastAction_) {
+      changes_.push_back(frame_);
+      lastAction_ = label;
+      run_ = 0;
+    }
+    ++run_;
+    appendAction(label);
+    if (decision_.kind == StrategyDecision::Kind::Pending && run_ >= options_.decisionFrames) {
+      const WindowChoice c = bestWindow();
+      if (c.valid &&
+          (c.decision.margin >= options_.minMargin || waited_ >= options_.maxWaitFrames)) {
+        commit(c);
+      } else {
+        ++waited_;
       }
-    } else {
-      candidateRun_ = 0;
-      candidate_ = -1;
-    }
-    segment_.push_back(label);
-    if (static_cast<int>(segment_.size()) > options_.maxSegmentFrames) {
-      segment_.erase(segment_.begin());
-    }
-    if (decision_.kind == StrategyDecision::Kind::Pending &&
-        std::count(segment_.begin(), segment_.end(), segmentLabel_) >= options_.decisionFrames) {
-      std::vector<int> window(static_cast<std::size_t>(options_.leadInFrames), home);
-      window.insert(window.end(), segment_.begin(), segment_.end());
-      const InteractionDecision d = lib_.decide(window);
-      // Home Positioning while the person acts: too early to tell; decide on a later frame.
-      if (d.interaction != lib_.homeInteraction()) {
-        decision_.kind = StrategyDecision::Kind::Act;
-        decision_.interaction = d.interaction;
-        decision_.robotLabel = d.robotLabel;
-        decision_.correspondence = d.correspondence;
-        decision_.margin = d.margin;
-        decision_.decidedAt = frame_;
-        decision_.changed = true;
+    } else if (decision_.kind == StrategyDecision::Kind::Act && run_ == options_.decisionFrames) {
+      // A new label has lasted long enough: a short-cut to another interaction, or the motion
+      // the onset belonged to. Revise only for a clear, different decision.
+      const WindowChoice c = bestWindow();
+      if (c.valid && c.decision.margin >= options_.minMargin &&
+          (c.decision.interaction != decision_.interaction ||
+           c.decision.robotLabel != decision_.robotLabel)) {
+        commit(c);
       }
     }
   }

@@ -1,11 +1,18 @@
 #pragma once
-// Interaction primitives (sec. 4.2, 4.4 step 3, 4.5, 4.6): one left-to-right discrete HMM per
-// interaction over three symbol streams per frame -- the robot's motion-primitive label, the
-// partner's recognized motion-primitive label and the hand-correspondence type -- trained by
-// Baum-Welch from episodes of learning by active involvement. Online, only the partner's
-// stream is known: the robot's stream and the correspondence are marginalized (recognition from
-// partial observations), the interaction is the argmax of log P(O|lambda) (eq. 5), and the
-// robot's motion primitive and the correspondence are decoded from the filtered state
+// Interaction primitives (sec. 4.2, 4.4 step 3, 4.5, 4.6): left-to-right discrete HMMs over
+// three symbol streams per frame -- the robot's motion-primitive label, the partner's recognized
+// motion-primitive label and the hand-correspondence type -- trained by Baum-Welch from episodes
+// of learning by active involvement.
+//
+// One HMM per role order ("variant") of an interaction, not one per interaction: Low Five is
+// learned both as robot-requests/partner-answers and as robot-answers/partner-requests, and the
+// streams are factorized given the state, so one left-to-right chain over both orders would mix
+// them in every state and lose which robot label goes with which partner label (a partner's
+// request would decode to "request" half the time). Episodes are grouped by the robot's action
+// label; an interaction's likelihood is its best variant's, and decoding uses that variant. Online,
+// only the partner's stream is known: the robot's stream and the correspondence are marginalized
+// (recognition from partial observations), the interaction is the argmax of log P(O|lambda) (eq.
+// 5), and the robot's motion primitive and the correspondence are decoded from the filtered state
 // distribution at the end of the window. Not real-time code (the symbolic layer runs on its own
 // thread at the recognition rate).
 
@@ -68,7 +75,10 @@ class InteractionLibrary {
   /// with a Home label). Throws std::invalid_argument for a label outside [0, labels).
   InteractionDecision decide(std::span<const int> partnerLabels) const;
 
+  /// One HMM per variant (role order) of an interaction; variantInteraction() maps them.
   const std::vector<hmm::DiscreteHmm>& models() const noexcept { return models_; }
+  /// The interaction (index in names()) each model of models() belongs to.
+  const std::vector<int>& variantInteraction() const noexcept { return variantOf_; }
   const std::vector<std::string>& names() const noexcept { return names_; }
   int labels() const noexcept { return labels_; }
   int homeLabel() const noexcept { return home_; }
@@ -78,6 +88,7 @@ class InteractionLibrary {
  private:
   std::vector<std::string> names_;
   std::vector<hmm::DiscreteHmm> models_;
+  std::vector<int> variantOf_;  // per model: its interaction
   int labels_ = 0;
   int home_ = 0;
   int homeInteraction_ = 0;

@@ -4,11 +4,17 @@
 // robot performs and which hands are to meet.
 //
 // Beyond the paper (its two failures from a person who skipped Home Positioning between two
-// interactions, sec. 6.4): the stream is cut into segments at every change of the human's
-// label, Home to action and also action to another action, and each action segment is
-// recognized on its own, behind a canonical lead-in of Home frames. A left-to-right interaction
-// HMM so always sees the shape it was trained on (rest, then action), whether or not the person
-// returned home in between. A short-cut therefore costs nothing but the usual decision delay.
+// interactions, sec. 6.4): the tracker keeps the frames of the current action (since the person
+// left home, or since the last short-cut) and the frames where the label changed. Each decision
+// compares two explanations of the same frames: one interaction over all of them, or a split at
+// a label change -- the frames before it one interaction, the frames after it another (each
+// behind a canonical lead-in of Home frames, the models' rest phase), less a split penalty. A
+// short-cut (the next interaction straight from the last) is explained best by the split, and
+// the earlier frames are dropped; the onset of a motion, where the recognizer briefly reads
+// another label, is explained best together with the motion it belongs to. A decision also waits
+// for a margin between the best and the second interaction (or for a longest wait), so an
+// ambiguous first 0.3 s does not commit the robot. An ongoing decision is revisited when a new
+// label has lasted decisionFrames frames.
 //
 // An unknown motion (the motion layer's Unknown label) is never an interaction: the robot stays
 // home. Not real-time code: the symbolic thread calls update() at the symbolic rate.
@@ -33,6 +39,14 @@ struct TrackerOptions {
   int maxSegmentFrames = 60;
   /// Frames of Home that end an action segment (shorter dips are misrecognitions).
   int homeFramesToRest = 3;
+  /// Log-likelihood margin (nats) over the second interaction needed to decide ...
+  double minMargin = 2.0;
+  /// ... unless the decision has waited this many frames since it could first be taken.
+  int maxWaitFrames = 7;
+  /// Splits considered per decision: at the latest label changes.
+  int maxWindows = 8;
+  /// Log-likelihood cost (nats) of explaining the frames as two interactions instead of one.
+  double splitPenalty = 5.0;
 };
 
 struct StrategyDecision {
@@ -66,15 +80,27 @@ class InteractionTracker {
   void reset();
 
  private:
-  void startSegment(int label);
+  struct WindowChoice {
+    InteractionDecision decision;
+    long start = 0;  // frame where the decided interaction begins
+    bool valid = false;
+  };
+  void toRest(StrategyDecision::Kind kind);
+  void appendAction(int label);
+  WindowChoice bestWindow() const;
+  InteractionDecision decideFrames(long from, long to) const;  // [from, to) behind the lead-in
+  void commit(const WindowChoice& c);
   const InteractionLibrary& lib_;
   TrackerOptions options_;
   StrategyDecision decision_;
-  std::vector<int> segment_;  // the current action segment's labels
-  int segmentLabel_ = -1;     // the label that opened it (-1: resting)
-  int homeRun_ = 0;           // consecutive Home frames
-  int candidate_ = -1;        // another action label seen while one is decided
-  int candidateRun_ = 0;      // its consecutive frames
+  std::vector<int> action_;    // labels of the current action (bounded)
+  std::vector<long> changes_;  // frames where a new action label run began, oldest first
+  long actionStart_ = 0;       // frame of action_[0]
+  bool acting_ = false;        // the person is away from home
+  int homeRun_ = 0;            // consecutive Home frames
+  int lastAction_ = -1;        // the latest non-Home label
+  int run_ = 0;                // its consecutive frames (Home dips do not break it)
+  int waited_ = 0;             // frames a Pending decision has waited for its margin
   long frame_ = 0;
 };
 

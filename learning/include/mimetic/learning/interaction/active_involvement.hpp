@@ -1,0 +1,84 @@
+#pragma once
+// Learning interaction primitives by active involvement (sec. 4.4, Fig. 7, steps 1-3, 5) in
+// simulation: for every motion primitive the robot replays it (step 1), a cooperative
+// synthetic partner facing it reacts with the answer (step 2), the partner's reaction is
+// recognized online with the motion primitives (the same recognizer the robot runs live), the
+// hands' correspondence is measured, and the sequence of (robot label, recognized partner
+// label, correspondence) becomes an episode of the interaction (step 3's training data).
+//
+// The robot's replay is represented by the replayed motion's markers (a synthetic performer of
+// the primitive standing where the robot stands): what matters here is when the robot acts and
+// where its hands go, which the marker controller follows closely (issue 4). Not real-time code.
+
+#include <string>
+#include <vector>
+
+#include "mimetic/learning/interaction/hand_correspondence.hpp"
+#include "mimetic/learning/interaction/interaction_primitives.hpp"
+#include "mimetic/learning/interaction/interaction_tracker.hpp"
+#include "mimetic/learning/interaction/motion_layer.hpp"
+#include "mimetic/learning/mocap/marker_sequence.hpp"
+#include "mimetic/learning/mocap/marker_set.hpp"
+#include "mimetic/learning/mocap/synthetic_human.hpp"
+
+namespace mimetic::interaction {
+
+struct ActiveInvolvementOptions {
+  int repetitions = 3;         ///< episodes per robot motion primitive
+  unsigned seed = 100;         ///< robot performers and partners are drawn from seeds from here
+  double symbolRateHz = 10.0;  ///< rate of the interaction layer's frames
+  double restSeconds = 1.0;    ///< rest (Home) before and after each episode
+  /// The partner starts reacting at least this long after the robot starts [s].
+  double minReactionSeconds = 0.3;
+  /// Hands closer than this at their closest count as meeting (hand_correspondence.hpp) [m].
+  double contactRange = 0.25;
+};
+
+/// Two people (or the robot and a person) facing each other at 100 Hz in one world frame.
+struct FacingPair {
+  mocap::MarkerSequence self, partner;   ///< equal frame counts, rest added before and after
+  int selfStart = 0, selfEnd = 0;        ///< frames where self performs its motion
+  int partnerStart = 0, partnerEnd = 0;  ///< frames where the partner performs its motion
+};
+
+/// How the simulated partner, like a person who knows the interaction, meets the other's
+/// hands in `m`: Opposite for the two-handed High Ten and Low Ten, Same for the high fives, low
+/// fives and fist hitting, None for Home Positioning. Only the simulation uses this: the robot
+/// measures the correspondence from the hands' paths (hand_correspondence.hpp).
+Correspondence simulatedMeeting(mocap::Motion m) noexcept;
+
+/// `self` performs `selfMotion` (seed `selfSeed`) facing +x at the origin; the partner
+/// (`partnerSeed`) performs `partnerMotion` turned to face it, placed so that self's
+/// most-forward hand and the partner's hand `meeting` pairs it with (Same: the same side;
+/// Opposite: the other) meet, 4 cm apart, when both reach forward most; the peaks coincide in
+/// time and the partner starts at least `minReactionSeconds` after self. `meeting` None stands
+/// the partner 1.6 m away, no hands meeting. Noise-free markers.
+FacingPair facingPair(mocap::Motion selfMotion, unsigned selfSeed, mocap::Motion partnerMotion,
+                      unsigned partnerSeed, Correspondence meeting, const mocap::MarkerSet& set,
+                      const ActiveInvolvementOptions& options = {});
+
+/// The hands (r_hand, l_hand markers) of a pair, in self's starting pelvis frame.
+HandPaths handPaths(const FacingPair& pair, const mocap::MarkerSet& set);
+
+/// The partner's online-recognized label per 100 Hz frame (kUnknownLabel for Unknown, -1 while
+/// Pending), as the robot's recognizer reports it live.
+std::vector<int> recognizePartner(const FacingPair& pair, const MotionPrimitiveLibrary& library,
+                                  const mocap::MarkerSet& set);
+
+struct ActiveInvolvementData {
+  std::vector<std::string> names;              ///< the interactions (paperInteractions order)
+  std::vector<std::vector<Episode>> episodes;  ///< per interaction
+  int partnerFrames = 0;                       ///< symbolic frames with a partner label
+  int partnerFramesRight = 0;                  ///< ... equal to the partner's true motion
+  /// The correspondence measured for each robot motion (interactionMotions order), by majority
+  /// over its repetitions.
+  std::vector<Correspondence> measuredCorrespondence;
+};
+
+/// Steps 1-3 and 5 for every motion primitive of `library`. Throws std::invalid_argument when
+/// the library lacks a motion the paper's interactions need.
+ActiveInvolvementData learnByActiveInvolvement(const MotionPrimitiveLibrary& library,
+                                               const mocap::MarkerSet& set,
+                                               const ActiveInvolvementOptions& options = {});
+
+}  // namespace mimetic::interaction

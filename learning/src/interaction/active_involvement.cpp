@@ -1,0 +1,231 @@
+#include "mimetic/learning/interaction/active_involvement.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <initializer_list>
+#include <numbers>
+#include <stdexcept>
+
+#include "mimetic/learning/interaction/paper_interactions.hpp"
+#include "mimetic/learning/interaction/rest_detector.hpp"
+#include "mimetic/learning/mocap/features.hpp"
+
+namespace mimetic::interaction {
+
+namespace {
+
+using mocap::MarkerSequence;
+using mocap::Motion;
+
+constexpr double kRate = 100.0;  // the synthetic people's capture rate [Hz]
+
+MarkerSequence performance(Motion m, unsigned seed, const mocap::MarkerSet& set) {
+  mocap::SynthesisOptions o = mocap::randomSubject(m, seed);
+  o.variation.noise = 0.0;
+  o.variation.occlusionRate = 0.0;
+  o.variation.labelSwapProbability = 0.0;
+  o.variation.placement = Pose();
+  o.rateHz = kRate;
+  return mocap::synthesize(o, set);
+}
+
+// The frame where one of `hands` reaches forward (+x) most; `which` and `hand` tell which
+// marker and where.
+int reachPeak(const MarkerSequence& s, std::initializer_list<int> hands, int& which,
+              Eigen::Vector3d& hand) {
+  int best = 0;
+  double bestX = -1e9;
+  for (int f = 0; f < s.frameCount(); ++f) {
+    for (int m : hands) {
+      if (s.isVisible(f, m) && s.position(f, m).x() > bestX) {
+        bestX = s.position(f, m).x();
+        best = f;
+        which = m;
+        hand = s.position(f, m);
+      }
+    }
+  }
+  return best;
+}
+
+// `clip` placed by `pose`, starting at `start` in a timeline of `total` frames, holding its
+// first and last frames outside.
+MarkerSequence onTimeline(const MarkerSequence& clip, const Pose& pose, int start, int total) {
+  MarkerSequence out;
+  out.labels = clip.labels;
+  out.rateHz = clip.rateHz;
+  out.resize(total, clip.markerCount());
+  for (int f = 0; f < total; ++f) {
+    const int g = std::clamp(f - start, 0, clip.frameCount() - 1);
+    for (int i = 0; i < clip.markerCount(); ++i) {
+      if (clip.isVisible(g, i)) out.set(f, i, pose * clip.position(g, i));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Correspondence simulatedMeeting(Motion m) noexcept {
+  switch (m) {
+    case Motion::HomePositioning:
+      return Correspondence::None;
+    case Motion::HighTen:
+    case Motion::LowTenRequest:
+    case Motion::LowTenAnswer:
+      return Correspondence::Opposite;
+    default:
+      return Correspondence::Same;
+  }
+}
+
+FacingPair facingPair(Motion selfMotion, unsigned selfSeed, Motion partnerMotion,
+                      unsigned partnerSeed, Correspondence meeting, const mocap::MarkerSet& set,
+                      const ActiveInvolvementOptions& options) {
+  const int rh = set.index("r_hand"), lh = set.index("l_hand");
+  if (rh < 0 || lh < 0) {
+    throw std::invalid_argument("marker set '" + set.name + "' has no r_hand / l_hand markers");
+  }
+  const MarkerSequence self = performance(selfMotion, selfSeed, set);
+  const MarkerSequence other = performance(partnerMotion, partnerSeed, set);
+  int selfMarker = rh, otherMarker = rh;
+  Eigen::Vector3d selfHand, otherHand;
+  const int selfPeak = reachPeak(self, {rh, lh}, selfMarker, selfHand);
+  Pose turn;
+  turn.R = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  int otherPeak = 0;
+  if (meeting == Correspondence::None) {
+    otherPeak = reachPeak(other, {rh, lh}, otherMarker, otherHand);
+    turn.p = Eigen::Vector3d(1.6, 0.0, 0.0);
+  } else {
+    const bool sameSide = meeting == Correspondence::Same;
+    const int wanted = (selfMarker == rh) == sameSide ? rh : lh;
+    otherPeak = reachPeak(other, {wanted}, otherMarker, otherHand);
+    turn.p = selfHand + Eigen::Vector3d(0.04, 0.0, 0.0) - turn.R * otherHand;
+  }
+
+  // Peaks at the same time; the partner starts at least minReactionSeconds after self (self
+  // starts later when the partner's motion takes longer to reach forward).
+  const int rest = static_cast<int>(std::lround(options.restSeconds * kRate));
+  const int reaction = static_cast<int>(std::lround(options.minReactionSeconds * kRate));
+  FacingPair pair;
+  pair.selfStart = rest + std::max(0, otherPeak + reaction - selfPeak);
+  pair.selfEnd = pair.selfStart + self.frameCount();
+  pair.partnerStart = pair.selfStart + selfPeak - otherPeak;
+  pair.partnerEnd = pair.partnerStart + other.frameCount();
+  const int total = std::max(pair.selfEnd, pair.partnerEnd) + rest;
+  pair.self = onTimeline(self, Pose(), pair.selfStart, total);
+  pair.partner = onTimeline(other, turn, pair.partnerStart, total);
+  return pair;
+}
+
+HandPaths handPaths(const FacingPair& pair, const mocap::MarkerSet& set) {
+  const int rh = set.index("r_hand"), lh = set.index("l_hand"), pelvis = set.index("pelvis_rf");
+  const Eigen::Vector3d origin = pelvis >= 0 && pair.self.isVisible(0, pelvis)
+                                     ? pair.self.position(0, pelvis)
+                                     : Eigen::Vector3d::Zero();
+  HandPaths p;
+  const auto at = [&](const MarkerSequence& s, int f, int m) {
+    return s.isVisible(f, m) ? Eigen::Vector3d(s.position(f, m) - origin)
+                             : Eigen::Vector3d::Constant(std::nan(""));
+  };
+  for (int f = 0; f < pair.self.frameCount(); ++f) {
+    p.selfRight.push_back(at(pair.self, f, rh));
+    p.selfLeft.push_back(at(pair.self, f, lh));
+    p.partnerRight.push_back(at(pair.partner, f, rh));
+    p.partnerLeft.push_back(at(pair.partner, f, lh));
+  }
+  return p;
+}
+
+std::vector<int> recognizePartner(const FacingPair& pair, const MotionPrimitiveLibrary& library,
+                                  const mocap::MarkerSet& set) {
+  const mocap::FeatureSequence features = mocap::extractFeatures(pair.partner, set);
+  const hmm::Sequence obs = library.observations(features);
+  OnlineMotionRecognizer recognizer(library);
+  RestDetector rest(set);
+  const int step = std::max(1, library.decimation());
+  const int home = motionLabel(Motion::HomePositioning);
+  std::vector<int> labels(static_cast<std::size_t>(pair.partner.frameCount()), -1);
+  for (int t = 0; t < obs.frames(); ++t) {
+    const MotionEstimate& e = recognizer.update(obs, t);
+    const bool resting = rest.update(
+        obs.values.col(t).data(),
+        obs.mask.empty()
+            ? nullptr
+            : &obs.mask[static_cast<std::size_t>(t) * static_cast<std::size_t>(obs.dims())]);
+    const int label = resting                               ? home
+                      : e.verdict == MotionVerdict::Known   ? e.label
+                      : e.verdict == MotionVerdict::Unknown ? kUnknownLabel
+                                                            : -1;
+    for (int k = 0; k < step; ++k) {
+      const std::size_t f = (static_cast<std::size_t>(t) * static_cast<std::size_t>(step)) +
+                            static_cast<std::size_t>(k);
+      if (f < labels.size()) labels[f] = label;
+    }
+  }
+  return labels;
+}
+
+ActiveInvolvementData learnByActiveInvolvement(const MotionPrimitiveLibrary& library,
+                                               const mocap::MarkerSet& set,
+                                               const ActiveInvolvementOptions& options) {
+  if (!(options.symbolRateHz > 0.0) || options.symbolRateHz > kRate || options.repetitions < 1) {
+    throw std::invalid_argument(
+        "active involvement: symbolRateHz must be in (0, 100] and repetitions >= 1");
+  }
+  const int home = motionLabel(Motion::HomePositioning);
+  const int every = static_cast<int>(std::lround(kRate / options.symbolRateHz));
+  ActiveInvolvementData data;
+  std::vector<std::vector<Correspondence>> perMotion(mocap::interactionMotions().size());
+  unsigned seed = options.seed;
+  for (const InteractionSpec& spec : paperInteractions()) {
+    data.names.push_back(spec.name);
+    data.episodes.emplace_back();
+    for (const auto& [robot, partner] : spec.pairs) {
+      if (motionLabel(robot) < 0 || motionLabel(partner) < 0) {
+        throw std::invalid_argument("active involvement: interaction '" + spec.name +
+                                    "' needs a motion outside the library");
+      }
+      for (int k = 0; k < options.repetitions; ++k) {
+        // Step 1: the robot replays its primitive; step 2: the partner answers.
+        const FacingPair pair =
+            facingPair(robot, seed, partner, seed + 5000, simulatedMeeting(robot), set, options);
+        seed += 1;
+        const std::vector<int> recognized = recognizePartner(pair, library, set);
+        const Correspondence c = correspondenceType(handPaths(pair, set), options.contactRange);
+        perMotion[static_cast<std::size_t>(motionLabel(robot))].push_back(c);
+        // Step 3's training sequence at the symbolic rate.
+        Episode e;
+        for (int f = 0; f < pair.self.frameCount(); f += every) {
+          const bool robotActs = f >= pair.selfStart && f < pair.selfEnd;
+          const bool partnerActs = f >= pair.partnerStart && f < pair.partnerEnd;
+          const int seen = recognized[static_cast<std::size_t>(f)];
+          e.robot.push_back(robotActs ? motionLabel(robot) : home);
+          e.partner.push_back(seen >= 0 ? seen : hmm::DiscreteSequence::kMissing);
+          e.correspondence.push_back(
+              static_cast<int>(robotActs && partnerActs ? c : Correspondence::None));
+          if (seen >= 0) {
+            ++data.partnerFrames;
+            data.partnerFramesRight += seen == (partnerActs ? motionLabel(partner) : home);
+          }
+        }
+        data.episodes.back().push_back(std::move(e));
+      }
+    }
+  }
+  for (const auto& list : perMotion) {
+    int same = 0, opposite = 0, none = 0;
+    for (Correspondence c : list) {
+      same += c == Correspondence::Same;
+      opposite += c == Correspondence::Opposite;
+      none += c == Correspondence::None;
+    }
+    data.measuredCorrespondence.push_back(none >= same && none >= opposite ? Correspondence::None
+                                          : same >= opposite               ? Correspondence::Same
+                                                             : Correspondence::Opposite);
+  }
+  return data;
+}
+
+}  // namespace mimetic::interaction
