@@ -10,6 +10,9 @@ add_library(mimetic_control
   src/balancer.cpp
   src/impedance.cpp
   src/external_torque.cpp
+  src/homing_trajectory.cpp
+  src/marker_damping.cpp
+  src/contact_motion.cpp
 )
 add_library(mimetic::control ALIAS mimetic_control)
 target_include_directories(mimetic_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -57,6 +57,8 @@ mimetic_add_test(test_control unit
   control/test_impedance.cpp
   control/test_external_torque.cpp
   control/test_hand_spring.cpp
+  control/test_homing.cpp
+  control/test_contact_motion.cpp
 )
 mimetic_add_test(test_loader unit
   loader/test_yaml_node.cpp

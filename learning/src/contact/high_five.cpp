@@ -8,11 +8,13 @@
 #include <stdexcept>
 
 #include "mimetic/control/balancer.hpp"
+#include "mimetic/control/contact_motion.hpp"
 #include "mimetic/control/damping_design.hpp"
 #include "mimetic/control/external_torque.hpp"
 #include "mimetic/control/hand_approach.hpp"
 #include "mimetic/control/impedance.hpp"
 #include "mimetic/control/kinematics.hpp"
+#include "mimetic/control/marker_damping.hpp"
 #include "mimetic/learning/imitation/imitation.hpp"
 #include "mimetic/learning/mocap/synthetic_human.hpp"
 
@@ -60,14 +62,6 @@ mocap::MarkerSequence transformed(const mocap::MarkerSequence& seq, const Pose& 
     out.positions.col(c) = T * Eigen::Vector3d(seq.positions.col(c));
   }
   return out;
-}
-
-/// The partner's wrist marker `wrist` turned half a turn about the axis through `contact` along
-/// the unit finger direction `fingers`: R v = 2 (f.v) f - v for v = wrist - contact.
-Eigen::Vector3d palmToPalmWrist(const Eigen::Vector3d& wrist, const Eigen::Vector3d& fingers,
-                                const Eigen::Vector3d& contact) {
-  const Eigen::Vector3d v = wrist - contact;
-  return contact + 2.0 * fingers.dot(v) * fingers - v;
 }
 
 int peakFrame(const std::vector<Eigen::Vector3d>& palm, int from) {
@@ -169,25 +163,31 @@ HighFiveResult HighFiveSession::run(const HighFiveTrial& trial) const {
   const bool withPartner = partner_.frameCount() > 0;
   HighFiveResult out;
 
-  MarkerController control(robot, setup_.control);
-  control.reset(q0_, base0_);
-  JointImpedanceController impedance(robot, robot.upperBody);
-  ExternalTorqueEstimator estimator(robot, {});
-  KinematicsData kin(robot), designKin(robot);
+  ContactMotionParams params;
+  params.contactRadius = setup_.contactRadius;
+  params.preload = setup_.preload;
+  params.dMin = setup_.dMin;
+  params.dFree = setup_.dFree;
+  params.approachGuard = setup_.approachGuard;
+  params.releaseClearance = setup_.releaseClearance;
+  params.wristSpring = setup_.wristSpring;
+  params.approach = setup_.approach;
+  params.control = setup_.control;
+  ContactMotionController controller(robot, params);
+  controller.reset(q0_, base0_);
+  MarkerDampingDesign damping(controller.markerController());
+  DampingMatrix designed;
+  KinematicsData kin(robot);
   forwardKinematics(robot, kin, base0_, q0_);
   computeMarkerPositions(robot, kin);
   const Eigen::Matrix3Xd homeMarkers = kin.markerPosition;
-  DampingDesigner designer;
-  DampingMatrix damping;
-  ControlMatrix K;
   Eigen::Matrix3Xd targets = homeMarkers;
   std::vector<std::uint8_t> visible(static_cast<std::size_t>(nm), 1);
-  Eigen::VectorXd qc = q0_, qcdot = Eigen::VectorXd::Zero(robot.nq()), tau = qcdot;
   const Hand& right = robot.hands[0];
   const Hand& left = robot.hands[1];
   double previousDistance = 1e9, previousDelta = 0.0;
-  HandApproach approach(setup_.approach);
-  Eigen::Vector3d approachSide = -Eigen::Vector3d::UnitX();
+  ContactInputs in;
+  in.reshape = trial.reshape;
 
   const int ticks = static_cast<int>(duration_ / kDt);
   for (int tick = 0; tick < ticks; ++tick) {
@@ -204,114 +204,60 @@ HighFiveResult HighFiveSession::run(const HighFiveTrial& trial) const {
             homeMarkers.col(i) + blend * (reference_.position(f, i) - homeMarkers.col(i));
       }
     }
-    if (tick % kDampingPeriod == 0) {
-      const MarkerControlState& s = control.state();
-      forwardKinematics(robot, designKin, s.base, s.q);
-      computeMarkerJacobians(robot, designKin);
-      markerStiffness(robot, designKin, control.columns(), visible, K);
-      if (designer.design(K, control.inertia(), 0.7, 3.0, damping)) control.setDamping(damping);
+    if (tick % kDampingPeriod == 0) {  // the 50 ms thread
+      const MarkerControlState& s = controller.equilibrium();
+      if (damping.design(s.q, s.base, visible, 0.7, 3.0, static_cast<std::uint64_t>(tick),
+                         designed)) {
+        controller.markerController().setDamping(designed);
+      }
     }
 
-    // The partner (actual place and timing) and the reshaping of sec. 5.2.
+    // The partner (actual place and timing): its right palm is what the robot's right meets.
     const double partnerTime = trial.partnerSpeed * (t + partnerShift_);
-    Eigen::Vector3d partnerPalm = Eigen::Vector3d::Constant(1e3), partnerLeft = partnerPalm;
-    Eigen::Vector3d partnerWrist = partnerPalm;
+    PartnerHand& partner = in.partner[0];
+    partner.valid = withPartner;
+    Eigen::Vector3d partnerLeft = Eigen::Vector3d::Constant(1e3);
     if (withPartner) {
-      partnerPalm = palmAt(partner_, set_, partnerTime, true) + trial.partnerOffset;
+      partner.palm = palmAt(partner_, set_, partnerTime, true) + trial.partnerOffset;
       partnerLeft = palmAt(partner_, set_, partnerTime, false) + trial.partnerOffset;
-      partnerWrist =
+      partner.wristA =
           interpolate(partner_, set_.index("r_wrist_a"), partnerTime) + trial.partnerOffset;
+      partner.wristB =
+          interpolate(partner_, set_.index("r_wrist_b"), partnerTime) + trial.partnerOffset;
+      const double h = 0.005;  // [s] the partner's palm velocity, central difference
+      partner.velocity = trial.partnerSpeed *
+                         (palmAt(partner_, set_, partnerTime + h, true) -
+                          palmAt(partner_, set_, partnerTime - h, true)) /
+                         (2.0 * h);
+    } else {
+      partner.palm = partner.wristA = partner.wristB = Eigen::Vector3d::Constant(1e3);
     }
     const double expected = expectedDistance(t);
-    const double delta =
-        trial.reshape && withPartner ? handSpringWeight(expected, setup_.dMin, setup_.dFree) : 0.0;
-    std::array<HandSpringCommand, 2> hands{};
-    hands[0].delta = delta;
-    hands[0].valid = withPartner;
-    Eigen::Vector3d partnerVelocity = Eigen::Vector3d::Zero();
-    if (withPartner) {
-      const double h = 0.005;  // [s] the partner's palm velocity, central difference
-      partnerVelocity = trial.partnerSpeed *
-                        (palmAt(partner_, set_, partnerTime + h, true) -
-                         palmAt(partner_, set_, partnerTime - h, true)) /
-                        (2.0 * h);
-    }
-    if (withPartner && trial.reshape && setup_.approachGuard) {
-      // The approach guard of the marker controller: the hand closes on the partner's palm no
-      // faster than the guard gain times the distance left to the stop distance, which is the
-      // goal's (preload into the palm) while delta = 1 and `releaseClearance` outside the
-      // palm when delta = 0, so the hand also backs away from a partner's hand that sweeps
-      // into it when the contact is over.
-      hands[0].guard = true;
-      hands[0].partner = partnerPalm;
-      hands[0].partnerVelocity = partnerVelocity;
-      hands[0].stopDistance =
-          setup_.contactRadius - delta * setup_.preload + (1.0 - delta) * setup_.releaseClearance;
-    }
-    if (withPartner && delta > 0.0) {
-      // The goal: the robot's palm pressed `preload` into the partner's, from the side the robot's
-      // hand (q_c) was on when the spring engaged. Fixed for the approach, so the spring never
-      // pulls the hand around or through the partner's palm.
-      forwardKinematics(robot, kin, control.state().base, qc);
-      const Eigen::Vector3d hand = kin.linkPose[static_cast<std::size_t>(right.link)].p;
-      if (!approach.active()) {
-        approach.reset(hand);
-        const Eigen::Vector3d from = hand - partnerPalm;
-        approachSide = from.norm() > 1e-6 ? Eigen::Vector3d(from.normalized())
-                                          : Eigen::Vector3d(-Eigen::Vector3d::UnitX());
-      }
-      const Eigen::Vector3d goal =
-          partnerPalm + (setup_.contactRadius - setup_.preload) * approachSide;
-      // The wrist sensor's estimate of how hard the palms press (last tick).
-      const double pressing =
-          std::max(0.0, estimator.externalWrench(Side::Right).head<3>().dot(approachSide));
-      hands[0].target = approach.update(goal, partnerVelocity, pressing, kDt);
-      hands[0].targetVelocity = approach.velocity();
-      if (setup_.wristSpring) {
-        // Where palm-to-palm contact puts the robot's wrist marker: two right hands meet
-        // palm to palm when one is the other turned half a turn about the finger axis through
-        // the contact point (palms opposite, fingers alike, thumbs opposite), so the partner's
-        // wrist marker turned so. The partner's finger axis: its wrist markers' midpoint to
-        // its palm.
-        const Eigen::Vector3d wristB =
-            interpolate(partner_, set_.index("r_wrist_b"), partnerTime) + trial.partnerOffset;
-        const Eigen::Vector3d fingers = partnerPalm - 0.5 * (partnerWrist + wristB);
-        if (fingers.norm() > 1e-6) {
-          hands[0].wristValid = true;
-          hands[0].wristTarget =
-              palmToPalmWrist(partnerWrist, fingers.normalized(),
-                              partnerPalm + 0.5 * setup_.contactRadius * approachSide);
-        }
-      }
-    } else {
-      approach.deactivate();
-    }
-    control.update(targets, visible, kDt, hands);
-    const MarkerControlState& s = control.state();
+    in.expectedDistance[0] = expected;
 
-    // The robot that touches is q_c: its palm against the partner's.
-    forwardKinematics(robot, kin, s.base, qc);
+    // The simulated world: the robot that touches is q_c, its palm against the partner's
+    // (Hunt-Crossley, Marhefka & Orin 1999); the right wrist sensor reads its hand's weight and
+    // the contact, the left only the weight.
+    forwardKinematics(robot, kin, controller.equilibrium().base, controller.commanded());
     computeMarkerPositions(robot, kin);
     const Eigen::Vector3d palm = kin.linkPose[static_cast<std::size_t>(right.link)].p;
     const Eigen::Vector3d leftPalm = kin.linkPose[static_cast<std::size_t>(left.link)].p;
-    const Eigen::Vector3d away = palm - partnerPalm;
+    const Eigen::Vector3d away = palm - partner.palm;
     const double distance = away.norm();
     Eigen::Vector3d force = Eigen::Vector3d::Zero();
     if (withPartner && distance < setup_.contactRadius && distance > 1e-9) {
       const double penetration = setup_.contactRadius - distance;
       const double rate = std::max(0.0, (previousDistance - distance) / kDt);
       force = trial.contactStiffness * penetration * (1.0 + trial.contactDamping * rate) *
-              (away / distance);  // Hunt-Crossley (Marhefka & Orin 1999)
+              (away / distance);
       out.touched = true;
     }
     previousDistance = distance;
-    // The right wrist sensor reads its hand's weight and the contact; the left only the weight.
-    std::array<WristWrench, 2> measured{};
     for (int side = 0; side < 2; ++side) {
       const Hand& h = robot.hands[static_cast<std::size_t>(side)];
       const Pose& sensor = kin.linkPose[static_cast<std::size_t>(h.sensorLink)];
       const Eigen::Vector3d weight = h.massBeyondSensor * Eigen::Vector3d(0, 0, -9.81);
-      WristWrench& w = measured[static_cast<std::size_t>(side)];
+      WristWrench& w = in.measured[static_cast<std::size_t>(side)];
       w.force = sensor.R.transpose() * weight;
       w.torque = h.cogBeyondSensor.cross(w.force);
       if (side == 0) {
@@ -319,11 +265,11 @@ HighFiveResult HighFiveSession::run(const HighFiveTrial& trial) const {
         w.torque += sensor.R.transpose() * (palm - sensor.p).cross(force);
       }
     }
-    estimator.update(measured, qc, s.base, kDt, tau);
-    impedance.update(s.q, s.qdot, tau, kDt, qc, qcdot);
+    controller.step(targets, visible, in, kDt);
+    const double delta = controller.delta(Side::Right);
 
     // What the experiment reports.
-    const double wrist = (kin.markerPosition.col(right.wristMarker) - partnerWrist).norm();
+    const double wrist = (kin.markerPosition.col(right.wristMarker) - partner.wristA).norm();
     out.closestWristDistance = std::min(out.closestWristDistance, wrist);
     out.closestPalmDistance = std::min(out.closestPalmDistance, distance);
     out.peakForce = std::max(out.peakForce, force.norm());
@@ -331,12 +277,14 @@ HighFiveResult HighFiveSession::run(const HighFiveTrial& trial) const {
     out.maxDelta = std::max(out.maxDelta, delta);
     out.maxDeltaStep = std::max(out.maxDeltaStep, std::abs(delta - previousDelta));
     previousDelta = delta;
+    const Eigen::VectorXd& qcdot = controller.commandedRate();
     for (int j : robot.upperBody) {
       const double lim = robot.coordinates[static_cast<std::size_t>(j)].velocity;
       if (lim > 0.0)
         out.worstVelocityRatio = std::max(out.worstVelocityRatio, std::abs(qcdot[j]) / lim);
     }
-    out.finite = out.finite && qc.allFinite() && s.base.p.allFinite();
+    out.finite = out.finite && controller.commanded().allFinite() &&
+                 controller.equilibrium().base.p.allFinite();
     if (trial.recordSamples) {
       HighFiveSample sample;
       sample.t = t;
@@ -347,7 +295,7 @@ HighFiveResult HighFiveSession::run(const HighFiveTrial& trial) const {
       sample.wristDistance = wrist;
       sample.force = force.norm();
       sample.robotPalm = palm;
-      sample.partnerPalm = partnerPalm;
+      sample.partnerPalm = partner.palm;
       out.samples.push_back(sample);
     }
   }

@@ -7,8 +7,8 @@
 #include <stdexcept>
 
 #include "mimetic/control/balancer.hpp"
-#include "mimetic/control/damping_design.hpp"
 #include "mimetic/control/kinematics.hpp"
+#include "mimetic/control/marker_damping.hpp"
 #include "mimetic/learning/mocap/features.hpp"
 
 namespace mimetic {
@@ -127,6 +127,7 @@ ImitationResult imitate(const RobotModel& robot, const mocap::MarkerSequence& se
   out.retargeting = calibrateRetargeting(seq, set, robot, base0, q, calibrationFrame);
 
   MarkerController control(robot, options.control);
+  MarkerDampingDesign design(control);  // what the 50 ms thread runs
   control.reset(q, base0);
   KinematicsData homeKin(robot);
   forwardKinematics(robot, homeKin, base0, q);
@@ -134,10 +135,8 @@ ImitationResult imitate(const RobotModel& robot, const mocap::MarkerSequence& se
   const Eigen::Matrix3Xd homeMarkers = homeKin.markerPosition;
   Balancer balancer(robot, {});
   balancer.reset(q, base0);
-  KinematicsData designKin(robot), sampleKin(robot);
-  DampingDesigner designer;
+  KinematicsData sampleKin(robot);
   DampingMatrix damping;
-  ControlMatrix K;
 
   std::mt19937 rng(options.seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -174,11 +173,8 @@ ImitationResult imitate(const RobotModel& robot, const mocap::MarkerSequence& se
     }
     if (tick % options.dampingPeriodTicks == 0) {  // the 50 ms thread
       const MarkerControlState& s = control.state();
-      forwardKinematics(robot, designKin, s.base, s.q);
-      computeMarkerJacobians(robot, designKin);
-      markerStiffness(robot, designKin, control.columns(), visible, K);
-      if (designer.design(K, control.inertia(), options.control.dampingRatio,
-                          options.control.floorOmega, damping)) {
+      if (design.design(s.q, s.base, visible, options.control.dampingRatio,
+                        options.control.floorOmega, static_cast<std::uint64_t>(tick), damping)) {
         control.setDamping(damping);
       }
     }

@@ -1,0 +1,99 @@
+#pragma once
+// The robot's motion with compliant contact, one 2 ms tick at a time (secs. 3.1, 5.1, 5.2):
+// marker control of the reference targets with the hand springs of contact reshaping (delta
+// from the expected hand distance d_r), the wrist F/T readings turned into external joint
+// torques, and the joint impedance (eqs. 6-8) whose output q_c is what the drives are sent.
+//
+// Per hand, the reshaping (beyond the paper where marked in marker_controller.hpp): the hand
+// spring's goal is the robot's palm pressed `preload` into the partner's, from the side the
+// robot's hand was on when the spring engaged; HandApproach closes the gap no faster than the
+// contact allows; the approach guard stops the hand at the palm (or `releaseClearance` outside
+// it once delta is 0); the wrist spring turns the hand palm to palm. Allocation-free after
+// construction; the damping matrix comes from outside (the 50 ms thread, marker_damping.hpp).
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <span>
+
+#include "mimetic/control/external_torque.hpp"
+#include "mimetic/control/hand_approach.hpp"
+#include "mimetic/control/impedance.hpp"
+#include "mimetic/control/kinematics.hpp"
+#include "mimetic/control/marker_controller.hpp"
+
+namespace mimetic {
+
+struct ContactMotionParams {
+  double contactRadius = 0.04;       ///< [m] palm points closer than this touch (two palms)
+  double preload = 0.01;             ///< [m] the hand spring aims this far into the partner's palm
+  double dMin = 0.20, dFree = 0.35;  ///< the delta ramp of sec. 5.2 [m]
+  bool approachGuard = true;         ///< see HandSpringCommand::guard
+  double releaseClearance = 0.02;    ///< [m] guard stop outside the palm when delta = 0
+  bool wristSpring = true;           ///< see HandSpringCommand::wristTarget
+  HandApproachParams approach;
+  MarkerControllerParams control;
+  ExternalTorqueParams externalTorque;
+};
+
+/// The partner's hand that one robot hand is to meet, as the motion capture sees it (world).
+struct PartnerHand {
+  bool valid = false;
+  Eigen::Vector3d palm = Eigen::Vector3d::Zero();      ///< palm centre [m]
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< [m/s]
+  Eigen::Vector3d wristA = Eigen::Vector3d::Zero();    ///< the partner's wrist markers [m]
+  Eigen::Vector3d wristB = Eigen::Vector3d::Zero();
+};
+
+/// One tick's inputs besides the marker targets. Indexed by Side.
+struct ContactInputs {
+  std::array<PartnerHand, 2> partner{};
+  /// d_r per hand [m] (the primitive's expected hand distance); +inf: no contact intended.
+  std::array<double, 2> expectedDistance{1e9, 1e9};
+  bool reshape = true;                    ///< hand springs on (sec. 5.2) or plain marker following
+  std::array<WristWrench, 2> measured{};  ///< wrist F/T readings, sensor frame (biased)
+};
+
+class ContactMotionController {
+ public:
+  /// Configures every part for `robot` (kept by reference). Throws std::invalid_argument as the
+  /// parts do (too many controlled coordinates, bad joint indices).
+  ContactMotionController(const RobotModel& robot, const ContactMotionParams& params);
+
+  /// Activate at posture (q, base) at rest: q_c = q, no contact history. Real-time safe.
+  void reset(const Eigen::VectorXd& q, const Pose& base) noexcept;
+  /// One tick over dt [s]: `targets` 3 x markers (world), `visible` per marker. Real-time safe.
+  ControlStatus step(const Eigen::Ref<const Eigen::Matrix3Xd>& targets,
+                     std::span<const std::uint8_t> visible, const ContactInputs& in,
+                     double dt) noexcept;
+
+  /// q_c [rad], all nq coordinates (upper body from the impedance, the rest from the markers).
+  const Eigen::VectorXd& commanded() const noexcept { return qc_; }
+  const Eigen::VectorXd& commandedRate() const noexcept { return qcdot_; }
+  /// The marker controller's virtual robot (q, base): the equilibrium of the impedance.
+  const MarkerControlState& equilibrium() const noexcept { return markers_.state(); }
+  MarkerController& markerController() noexcept { return markers_; }
+  const MarkerController& markerController() const noexcept { return markers_; }
+  const ExternalTorqueEstimator& externalTorque() const noexcept { return estimator_; }
+  ExternalTorqueEstimator& externalTorque() noexcept { return estimator_; }
+  /// delta_k of the last tick, per hand.
+  double delta(Side side) const noexcept { return delta_[static_cast<std::size_t>(side)]; }
+  const ContactMotionParams& params() const noexcept { return params_; }
+
+ private:
+  void reshapeHand(Side side, const ContactInputs& in, double dt) noexcept;
+
+  const RobotModel& robot_;
+  ContactMotionParams params_;
+  MarkerController markers_;
+  JointImpedanceController impedance_;
+  ExternalTorqueEstimator estimator_;
+  KinematicsData kin_;  // at (equilibrium base, q_c): where the touching hand is
+  std::array<HandApproach, 2> approach_;
+  std::array<Eigen::Vector3d, 2> approachSide_;
+  std::array<HandSpringCommand, 2> hands_{};
+  std::array<double, 2> delta_{0.0, 0.0};
+  Eigen::VectorXd qc_, qcdot_, tau_;
+};
+
+}  // namespace mimetic

@@ -1,0 +1,120 @@
+// The per-tick contact controller (contact_motion.hpp) on the default robot: it holds still on
+// its own home markers, reaches a partner's palm with the hand spring when contact is expected
+// (and not when it is not), turns a wrist force into a compliant deviation of q_c, and neither
+// the tick nor the damping design allocates.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "alloc_guard.hpp"
+#include "mimetic/control/balancer.hpp"
+#include "mimetic/control/contact_motion.hpp"
+#include "mimetic/control/marker_damping.hpp"
+#include "robots.hpp"
+
+namespace mimetic {
+namespace {
+
+struct Rig {
+  const RobotModel& robot = test::defaultRobot();
+  ContactMotionController controller{robot, ContactMotionParams{}};
+  MarkerDampingDesign damping{controller.markerController()};
+  KinematicsData kin{robot};
+  Eigen::Matrix3Xd home;
+  std::vector<std::uint8_t> visible;
+  Pose base;
+  Rig() {
+    base = standingBasePose(robot, robot.home);
+    controller.reset(robot.home, base);
+    forwardKinematics(robot, kin, base, robot.home);
+    computeMarkerPositions(robot, kin);
+    home = kin.markerPosition;
+    visible.assign(robot.markers.size(), 1);
+  }
+  // Tare at home with the hands' weight only, as the firmware does before contact: `in` then
+  // reads what the unloaded sensors read.
+  void tare(ContactInputs& in) {
+    for (int side = 0; side < 2; ++side) {
+      const auto s = static_cast<Side>(side);
+      const WristWrench load = controller.externalTorque().gravityLoad(s, robot.home, base);
+      in.measured[static_cast<std::size_t>(side)] = load;
+      controller.externalTorque().setBias(s, load, robot.home, base);
+    }
+  }
+  Eigen::Vector3d palm(Side side) {
+    forwardKinematics(robot, kin, controller.equilibrium().base, controller.commanded());
+    return kin.linkPose[static_cast<std::size_t>(robot.hands[static_cast<std::size_t>(side)].link)]
+        .p;
+  }
+  void run(const ContactInputs& in, int ticks) {
+    for (int k = 0; k < ticks; ++k) {
+      if (k % 25 == 0) {
+        DampingMatrix d;
+        const MarkerControlState& s = controller.equilibrium();
+        if (damping.design(s.q, s.base, visible, 0.7, 3.0, static_cast<std::uint64_t>(k), d)) {
+          controller.markerController().setDamping(d);
+        }
+      }
+      controller.step(home, visible, in, 0.002);
+    }
+  }
+};
+
+TEST(ContactMotion, HoldsStillOnItsHomeMarkers) {
+  Rig r;
+  ContactInputs in;
+  r.tare(in);
+  r.run(in, 500);
+  EXPECT_LT((r.controller.commanded() - r.robot.home).cwiseAbs().maxCoeff(), 1e-3);
+}
+
+TEST(ContactMotion, TheHandSpringReachesThePartnersPalmOnlyWhenContactIsExpected) {
+  Rig far, none;
+  const Eigen::Vector3d start = far.palm(Side::Right);
+  ContactInputs in;
+  PartnerHand& p = in.partner[0];
+  p.valid = true;
+  p.palm = start + Eigen::Vector3d(0.15, 0.0, 0.05);  // in front of the hand, within reach
+  p.wristA = p.palm + Eigen::Vector3d(0.0, 0.03, -0.08);
+  p.wristB = p.palm + Eigen::Vector3d(0.0, -0.03, -0.08);
+  in.expectedDistance[0] = 0.0;  // the primitive expects contact: delta = 1
+  far.run(in, 1500);
+  const double reached = (far.palm(Side::Right) - p.palm).norm();
+  EXPECT_DOUBLE_EQ(far.controller.delta(Side::Right), 1.0);
+  EXPECT_LT(reached, 0.06);      // at the palm (contact radius 0.04 m, preload 0.01 m)
+  in.expectedDistance[0] = 1.0;  // no contact expected: delta = 0, the hand stays home
+  none.run(in, 1500);
+  EXPECT_DOUBLE_EQ(none.controller.delta(Side::Right), 0.0);
+  EXPECT_LT((none.palm(Side::Right) - start).norm(), 0.01);
+}
+
+TEST(ContactMotion, AWristForceMakesQcGiveWay) {
+  Rig pushed, free;
+  ContactInputs in;
+  pushed.tare(in);
+  free.tare(in);
+  ContactInputs push = in;
+  push.measured[0].force += Eigen::Vector3d(20.0, 0.0, 0.0);  // 20 N on the right wrist sensor
+  pushed.run(push, 500);
+  free.run(in, 500);
+  const double moved = (pushed.controller.commanded() - free.controller.commanded()).norm();
+  EXPECT_GT(moved, 0.01);  // rad: the arm yields to the force
+  EXPECT_TRUE(pushed.controller.commanded().allFinite());
+}
+
+TEST(ContactMotion, TheTickAndTheDampingDesignAllocateNothing) {
+  Rig r;
+  ContactInputs in;
+  in.partner[0].valid = true;
+  in.partner[0].palm = r.palm(Side::Right) + Eigen::Vector3d(0.15, 0.0, 0.0);
+  in.partner[0].wristA = in.partner[0].palm + Eigen::Vector3d(0.0, 0.03, -0.08);
+  in.partner[0].wristB = in.partner[0].palm + Eigen::Vector3d(0.0, -0.03, -0.08);
+  in.expectedDistance[0] = 0.0;
+  r.run(in, 10);  // first use of every workspace
+  test::AllocGuard guard;
+  r.run(in, 100);
+  EXPECT_EQ(guard.allocations(), 0U);
+}
+
+}  // namespace
+}  // namespace mimetic
