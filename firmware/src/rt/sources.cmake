@@ -1,0 +1,12 @@
+# Real-time plumbing of the 2 ms loop (firmware/src/rt): lock-free buffers, latency statistics,
+# the periodic thread and its setup, the black-box recorder and crash-safe file writes.
+find_package(Threads REQUIRED)
+target_sources(mimetic_firmware PRIVATE
+  src/rt/atomic_file.cpp
+  src/rt/black_box.cpp
+  src/rt/latency_histogram.cpp
+  src/rt/periodic_thread.cpp
+  src/rt/rt_setup.cpp
+  src/rt/tick_clock.cpp
+)
+target_link_libraries(mimetic_firmware PUBLIC Threads::Threads)
