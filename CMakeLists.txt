@@ -97,3 +97,4 @@ elseif(CLANG_TIDY)
   add_custom_target(tidy COMMAND ${CLANG_TIDY} -p ${CMAKE_BINARY_DIR} --quiet ${MIMETIC_TIDY_SOURCES}
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} COMMENT "clang-tidy check")
 endif()
+include(firmware/packaging/package.cmake)
