@@ -20,6 +20,8 @@ add_library(mimetic_learning
   src/mocap/virtual_markers.cpp
   src/imitation/imitation.cpp
   src/contact/high_five.cpp
+  src/contact/person_geometry.cpp
+  src/contact/primitive_references.cpp
   src/interaction/hand_correspondence.cpp
   src/interaction/interaction_primitives.cpp
   src/interaction/paper_interactions.cpp

@@ -119,6 +119,7 @@ mimetic_add_test(test_realdata_imitation realdata
 target_link_libraries(test_realdata_imitation PRIVATE mimetic::learning)
 mimetic_add_test(test_contact unit
   learning/test_high_five.cpp
+  learning/test_primitive_references.cpp
 )
 # Mimetic communication (issue 8): hand correspondence, interaction primitives, the strategy.
 mimetic_add_test(test_interaction unit

@@ -17,60 +17,19 @@
 #include "mimetic/control/marker_damping.hpp"
 #include "mimetic/learning/imitation/imitation.hpp"
 #include "mimetic/learning/mocap/synthetic_human.hpp"
+#include "person_geometry.hpp"
 
 namespace mimetic {
 namespace {
 
+using contact_detail::interpolate;
+using contact_detail::palmAt;
+using contact_detail::personPalm;
+using contact_detail::transformed;
+
 constexpr double kDt = 0.002;
 constexpr int kDampingPeriod = 25;  // the 50 ms thread
 constexpr double kEngageSeconds = 1.0;
-
-/// The palm centre of a person's right or left hand from the set's wrist and hand markers.
-Eigen::Vector3d personPalm(const mocap::MarkerSequence& seq, const mocap::MarkerSet& set, int frame,
-                           bool right) {
-  const char* a = right ? "r_wrist_a" : "l_wrist_a";
-  const char* b = right ? "r_wrist_b" : "l_wrist_b";
-  const char* h = right ? "r_hand" : "l_hand";
-  const Eigen::Vector3d wrist =
-      0.5 * (seq.position(frame, set.index(a)) + seq.position(frame, set.index(b)));
-  return wrist + 0.6 * (seq.position(frame, set.index(h)) - wrist);
-}
-
-/// Linear interpolation of a marker between frames at time t [s] (clamped to the clip).
-Eigen::Vector3d interpolate(const mocap::MarkerSequence& seq, int marker, double t) {
-  const double f = std::clamp(t * seq.rateHz, 0.0, static_cast<double>(seq.frameCount() - 1));
-  const int f0 = static_cast<int>(std::floor(f));
-  const int f1 = std::min(f0 + 1, seq.frameCount() - 1);
-  const double u = f - f0;
-  return (1.0 - u) * seq.position(f0, marker) + u * seq.position(f1, marker);
-}
-
-/// Palm of the person at time t, interpolated.
-Eigen::Vector3d palmAt(const mocap::MarkerSequence& seq, const mocap::MarkerSet& set, double t,
-                       bool right) {
-  const char* a = right ? "r_wrist_a" : "l_wrist_a";
-  const char* b = right ? "r_wrist_b" : "l_wrist_b";
-  const char* h = right ? "r_hand" : "l_hand";
-  const Eigen::Vector3d wrist =
-      0.5 * (interpolate(seq, set.index(a), t) + interpolate(seq, set.index(b), t));
-  return wrist + 0.6 * (interpolate(seq, set.index(h), t) - wrist);
-}
-
-mocap::MarkerSequence transformed(const mocap::MarkerSequence& seq, const Pose& T) {
-  mocap::MarkerSequence out = seq;
-  for (Eigen::Index c = 0; c < out.positions.cols(); ++c) {
-    out.positions.col(c) = T * Eigen::Vector3d(seq.positions.col(c));
-  }
-  return out;
-}
-
-int peakFrame(const std::vector<Eigen::Vector3d>& palm, int from) {
-  int best = from;
-  for (int f = from; f < static_cast<int>(palm.size()); ++f) {
-    if (palm[static_cast<std::size_t>(f)].z() > palm[static_cast<std::size_t>(best)].z()) best = f;
-  }
-  return best;
-}
 
 }  // namespace
 
@@ -116,7 +75,8 @@ HighFiveSession::HighFiveSession(const RobotModel& robot, const mocap::MarkerSet
         std::min(alone.samples.size() - 1, static_cast<std::size_t>(std::lround(f / rate_ / kDt)));
     robotPalm.push_back(alone.samples[tick].robotPalm);
   }
-  const int robotPeak = peakFrame(robotPalm, static_cast<int>(kEngageSeconds * rate_));
+  const int robotPeak =
+      contact_detail::highestFrame(robotPalm, static_cast<int>(kEngageSeconds * rate_));
   contactTime_ = robotPeak / rate_;
 
   // The nominal partner: another synthetic person turned to face the robot and placed so that
@@ -131,7 +91,7 @@ HighFiveSession::HighFiveSession(const RobotModel& robot, const mocap::MarkerSet
   std::vector<Eigen::Vector3d> otherPalm;
   otherPalm.reserve(static_cast<std::size_t>(other.frameCount()));
   for (int f = 0; f < other.frameCount(); ++f) otherPalm.push_back(personPalm(other, set, f, true));
-  const int partnerPeak = peakFrame(otherPalm, 0);
+  const int partnerPeak = contact_detail::highestFrame(otherPalm, 0);
   Pose turn;
   turn.R = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Vector3d meet = robotPalm[static_cast<std::size_t>(robotPeak)] +
