@@ -127,3 +127,49 @@ TEST(Features, ContinuousQuaternionFlipsIntoTheHemisphere) {
 
 }  // namespace
 }  // namespace mimetic::mocap
+
+namespace mimetic::mocap {
+namespace {
+
+// The live extractor gives the batch features frame by frame, and reanchor() restarts the base
+// motion from the next frame, as a training clip starts at its own initial pose.
+TEST(OnlineFeatures, EqualTheBatchFeaturesAndReanchorRestartsTheBaseMotion) {
+  SynthesisOptions o = randomSubject(Motion::RightHandHighFive, 4);
+  o.variation.occlusionRate = 0.1;  // hidden markers stay missing in both
+  const MarkerSequence seq = synthesize(o, loadMarkerSet(defaultMarkerSetPath()));
+  const MarkerSet set = loadMarkerSet(defaultMarkerSetPath());
+  const FeatureSequence batch = extractFeatures(seq, set);
+  ASSERT_EQ(batch.baseModel.referenceFrame, 0);
+  OnlineFeatureExtractor online(set);
+  std::vector<Eigen::Vector3d> p(static_cast<std::size_t>(seq.markerCount()));
+  std::vector<std::uint8_t> vis(p.size());
+  std::vector<double> values(static_cast<std::size_t>(online.dims()));
+  std::vector<std::uint8_t> mask(values.size());
+  double worst = 0.0;
+  for (int f = 0; f < seq.frameCount(); ++f) {
+    for (int k = 0; k < seq.markerCount(); ++k) {
+      p[static_cast<std::size_t>(k)] = seq.position(f, k);
+      vis[static_cast<std::size_t>(k)] = seq.isVisible(f, k) ? 1 : 0;
+    }
+    if (f == seq.frameCount() / 2) online.reanchor();
+    const bool fitted = online.update(p.data(), vis.data(), values.data(), mask.data());
+    ASSERT_EQ(fitted, batch.baseValid[static_cast<std::size_t>(f)] != 0) << f;
+    if (!fitted) continue;
+    for (int d = 0; d < online.dims(); ++d) {
+      ASSERT_EQ(mask[static_cast<std::size_t>(d)] != 0, batch.observed(d, f)) << f << " " << d;
+      if (d < kBaseFeatureDims && f >= seq.frameCount() / 2) continue;  // re-anchored
+      if (batch.observed(d, f)) {
+        worst = std::max(worst, std::abs(values[static_cast<std::size_t>(d)] - batch.values(d, f)));
+      }
+    }
+    if (f == seq.frameCount() / 2) {
+      // The first frame after reanchor() is the new initial pose: no base motion yet.
+      EXPECT_LT(Eigen::Map<const Eigen::Vector3d>(values.data()).norm(), 1e-9);
+      EXPECT_NEAR(values[3], 1.0, 1e-9);
+    }
+  }
+  EXPECT_LT(worst, 1e-9);
+}
+
+}  // namespace
+}  // namespace mimetic::mocap

@@ -1,6 +1,7 @@
 #include "mimetic/learning/mocap/features.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -32,6 +33,27 @@ std::vector<Eigen::Vector3d> framePositions(const MarkerSequence& seq, int frame
 Eigen::Vector4d toWxyz(const Eigen::Matrix3d& R) {
   const Eigen::Quaterniond q(R);
   return {q.w(), q.x(), q.y(), q.z()};
+}
+
+// The 67-D feature of one frame from its fitted base pose: the base relative to the initial pose
+// (position, continuous quaternion), then the upper-body markers in the base frame.
+void writeFeatureFrame(const MarkerSet& set, const Pose& base, const Pose& initialInverse,
+                       Eigen::Vector4d& previousQ, const Eigen::Vector3d* positions,
+                       const std::uint8_t* visible, double* values, std::uint8_t* mask) {
+  const Pose relative = initialInverse * base;
+  const Eigen::Vector4d q = continuousQuaternion(toWxyz(relative.R), previousQ);
+  previousQ = q;
+  Eigen::Vector3d::Map(values) = relative.p;
+  Eigen::Vector4d::Map(values + 3) = q;
+  std::fill(mask, mask + kBaseFeatureDims, std::uint8_t{1});
+  const Pose toBase = base.inverse();
+  for (std::size_t u = 0; u < set.upperBody.size(); ++u) {
+    const int k = set.upperBody[u];
+    if (visible[k] == 0) continue;
+    const auto row = static_cast<std::size_t>(kBaseFeatureDims) + 3 * u;
+    Eigen::Vector3d::Map(values + row) = toBase * positions[k];
+    std::fill(mask + row, mask + row + 3, std::uint8_t{1});
+  }
 }
 
 }  // namespace
@@ -87,6 +109,8 @@ FeatureSequence extractFeatures(const MarkerSequence& seq, const MarkerSet& set)
   const std::size_t nb = out.baseModel.markers.size();
   std::vector<Eigen::Vector3d> measured(nb);
   std::vector<double> weights(nb);
+  std::vector<Eigen::Vector3d> positions(static_cast<std::size_t>(seq.markerCount()));
+  std::vector<std::uint8_t> visible(positions.size());
   bool haveInitial = false;
   Pose initialInverse;
   Eigen::Vector4d previousQ(1, 0, 0, 0);
@@ -107,24 +131,64 @@ FeatureSequence extractFeatures(const MarkerSequence& seq, const MarkerSet& set)
       initialInverse = base.inverse();  // footnote 11: motion relative to the initial pose
       haveInitial = true;
     }
-    const Pose relative = initialInverse * base;
-    const Eigen::Vector4d q = continuousQuaternion(toWxyz(relative.R), previousQ);
-    previousQ = q;
-    auto col = out.values.col(f);
-    std::uint8_t* mask = &out.mask[fi * static_cast<std::size_t>(out.dims)];
-    col.head<3>() = relative.p;
-    col.segment<4>(3) = q;
-    std::fill(mask, mask + kBaseFeatureDims, std::uint8_t{1});
-    const Pose toBase = base.inverse();
-    for (std::size_t u = 0; u < set.upperBody.size(); ++u) {
-      const int k = set.upperBody[u];
-      if (!seq.isVisible(f, k)) continue;
-      const auto row = kBaseFeatureDims + 3 * static_cast<Eigen::Index>(u);
-      col.segment<3>(row) = toBase * seq.position(f, k);
-      std::fill(mask + row, mask + row + 3, std::uint8_t{1});
+    for (int k = 0; k < seq.markerCount(); ++k) {
+      positions[static_cast<std::size_t>(k)] = seq.position(f, k);
+      visible[static_cast<std::size_t>(k)] = seq.isVisible(f, k) ? 1 : 0;
     }
+    writeFeatureFrame(set, base, initialInverse, previousQ, positions.data(), visible.data(),
+                      out.values.col(f).data(), &out.mask[fi * static_cast<std::size_t>(out.dims)]);
   }
   return out;
+}
+
+OnlineFeatureExtractor::OnlineFeatureExtractor(const MarkerSet& set)
+    : set_(set), dims_(kBaseFeatureDims + 3 * static_cast<int>(set.upperBody.size())) {
+  std::size_t most = std::max(set.baseFrame.markers.size(), set.fallbackBaseFrame.markers.size());
+  measured_.reserve(most);
+  weights_.reserve(most);
+}
+
+bool OnlineFeatureExtractor::update(const Eigen::Vector3d* positions, const std::uint8_t* visible,
+                                    double* values, std::uint8_t* mask) noexcept {
+  std::fill(values, values + dims_, std::numeric_limits<double>::quiet_NaN());
+  std::fill(mask, mask + dims_, std::uint8_t{0});
+  ++frames_;
+  if (model_.referenceFrame < 0) {
+    // The base-frame model from the first frame that shows all of a spec's markers.
+    for (const BaseFrameSpec* spec : {&set_.baseFrame, &set_.fallbackBaseFrame}) {
+      bool all = !spec->markers.empty();
+      for (int k : spec->markers) all = all && visible[k] != 0;
+      if (!all) continue;
+      const std::vector<Eigen::Vector3d> p(positions, positions + markerCount());
+      const Pose frame = anatomicalFrame(*spec, p);
+      if (!frame.R.allFinite()) continue;
+      const Pose inv = frame.inverse();
+      model_.markers = spec->markers;
+      model_.points.clear();
+      for (int k : spec->markers) model_.points.push_back(inv * positions[k]);
+      model_.fallback = spec == &set_.fallbackBaseFrame;
+      model_.referenceFrame = static_cast<int>(frames_ - 1);
+      measured_.resize(model_.markers.size());
+      weights_.resize(model_.markers.size());
+      break;
+    }
+    if (model_.referenceFrame < 0) return false;
+  }
+  for (std::size_t i = 0; i < model_.markers.size(); ++i) {
+    const int k = model_.markers[i];
+    weights_[i] = visible[k] != 0 ? 1.0 : 0.0;
+    measured_[i] = visible[k] != 0 ? positions[k] : Eigen::Vector3d::Zero();
+  }
+  const HornResult fit = absoluteOrientation(model_.points, measured_, weights_);
+  if (fit.status != HornStatus::Ok) return false;
+  base_ = fit.transform;
+  if (!haveInitial_) {
+    initialInverse_ = base_.inverse();
+    previousQ_ = Eigen::Vector4d(1.0, 0.0, 0.0, 0.0);
+    haveInitial_ = true;
+  }
+  writeFeatureFrame(set_, base_, initialInverse_, previousQ_, positions, visible, values, mask);
+  return true;
 }
 
 MarkerSequence markersFromFeatures(const Eigen::MatrixXd& features, const MarkerSet& set,

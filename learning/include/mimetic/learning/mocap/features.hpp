@@ -55,6 +55,41 @@ struct FeatureSequence {
 /// Extracts the features of a recording in set order (applyMapping).
 FeatureSequence extractFeatures(const MarkerSequence& seq, const MarkerSet& set);
 
+/// The same features one live frame at a time, for online recognition (the symbolic layer of
+/// the firmware): the base-frame model comes from the first frame where all its markers are
+/// visible; the first fitted frame is the initial pose the base motion is measured from
+/// (footnote 11), until reanchor() makes the next fitted frame the initial pose again.
+/// Construction allocates, and so does the one update() that builds the base-frame model; after
+/// that update() and reanchor() are real-time safe.
+class OnlineFeatureExtractor {
+ public:
+  explicit OnlineFeatureExtractor(const MarkerSet& set);
+  /// One frame in set order: `positions` and `visible` have markerCount() entries (world [m]).
+  /// Writes dims() values (NaN where missing) and mask bytes (1 = observed). Returns false when
+  /// the base could not be fitted (the frame's features are all missing).
+  bool update(const Eigen::Vector3d* positions, const std::uint8_t* visible, double* values,
+              std::uint8_t* mask) noexcept;
+  /// Measure the base motion from the next fitted frame on (call when the person is at rest:
+  /// the training performances start at rest, each from its own initial pose).
+  void reanchor() noexcept { haveInitial_ = false; }
+  int dims() const noexcept { return dims_; }
+  int markerCount() const noexcept { return static_cast<int>(set_.markers.size()); }
+  bool hasBaseModel() const noexcept { return model_.referenceFrame >= 0; }
+  /// The base's world pose at the last fitted frame.
+  const Pose& base() const noexcept { return base_; }
+
+ private:
+  const MarkerSet& set_;
+  int dims_ = 0;
+  BaseFrameModel model_;
+  std::vector<Eigen::Vector3d> measured_;
+  std::vector<double> weights_;
+  bool haveInitial_ = false;
+  Pose initialInverse_, base_;
+  Eigen::Vector4d previousQ_{1.0, 0.0, 0.0, 0.0};
+  long frames_ = 0;
+};
+
 /// The inverse of extractFeatures, for generated motion: a marker recording in set order from a
 /// feature trajectory (dims x frames, every element used; 7 + 3 * upper-body markers rows). The
 /// base pose of frame t is `initialBase` times the relative pose of features [0..6] (the
