@@ -43,7 +43,7 @@ for key in robot can markers state_dir; do
   [ -n "$path" ] || fail "mimeticd.yaml: no $key"
   [ -e "$root$path" ] || fail "mimeticd.yaml: $key: $path is not installed"
 done
-grep -q '^shell_device:' "$root/etc/mimetic/mimeticd.yaml" || fail "mimeticd.yaml: no shell_device"
+grep -q '^  device:' "$root/etc/mimetic/mimeticd.yaml" || fail "mimeticd.yaml: no shell.device"
 out=$("$root/usr/bin/mimetic" model check "$root/etc/mimetic/robots/default.yaml" \
   --can "$root/etc/mimetic/can/default.yaml" 2>&1) || fail "mimetic model check of the installed config: $out"
 

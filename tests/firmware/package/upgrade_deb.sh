@@ -21,7 +21,7 @@ fresh_root "$root" "$deb1"
 dpkg_root "$root" --install "$deb1" >"$work/dpkg1.out" 2>&1 || { cat "$work/dpkg1.out" >&2; fail "dpkg --install $deb1"; }
 
 # The operator's changes.
-sed -i 's|^shell_device:.*|shell_device: /dev/ttyUSB0   # site: USB serial adapter|' "$etc/mimeticd.yaml"
+sed -i 's|^  device: /dev/ttyS1.*|  device: /dev/ttyUSB0   # site: USB serial adapter|' "$etc/mimeticd.yaml"
 echo '# site: bus wiring checked 2024-05-02' >>"$etc/can/default.yaml"
 printf 'trained wave primitive\n' >"$state/models/wave.hmm"
 printf 'recorded take\n' >"$state/recordings/take1.c3d"
@@ -48,7 +48,7 @@ dpkg_root "$root" --force-confold --install "$deb2" >"$work/dpkg2.out" 2>&1 ||
 
 [ "$(digest "$etc/mimeticd.yaml" "$etc/can/default.yaml" "$state/models/wave.hmm" "$state/recordings/take1.c3d")" = "$kept" ] ||
   fail "the upgrade changed an edited conffile, the model or the recording"
-grep -q '^shell_device: /dev/ttyUSB0' "$etc/mimeticd.yaml" || fail "mimeticd.yaml lost the edit"
+grep -q '^  device: /dev/ttyUSB0' "$etc/mimeticd.yaml" || fail "mimeticd.yaml lost the edit"
 grep -q '^# default of the next version' "$etc/can/default.yaml.dpkg-dist" ||
   fail "the new default of can/default.yaml is not in can/default.yaml.dpkg-dist"
 grep -q '^# default of the next version' "$etc/markers/upper_body_20.yaml" ||
