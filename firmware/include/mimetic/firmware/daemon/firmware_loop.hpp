@@ -1,0 +1,210 @@
+#pragma once
+// The 2 ms tick of mimeticd (issue 9): read the drives and wrist sensors (RobotIo) and the
+// newest mocap frame (in-loop, non-blocking: MocapReceiver::poll is one recvmmsg-free
+// recvfrom per pending datagram; a separate receive thread would only add a hand-over and its
+// latency to a 10 ms stream), check the markers (the software safety layer) and every monitor,
+// step the supervisor, run the controller its state commands -- homing, hold, or the
+// interaction: the decided primitive's marker targets with the hand springs, the F/T external
+// torques and the joint impedance (control/contact_motion.hpp) -- and send the joint targets.
+// The damping matrix comes from the 50 ms thread, the decisions from the symbolic layer, the
+// operator's requests from the shell, all through lock-free buffers (messages.hpp).
+//
+// tick() is real-time safe: noexcept, no allocation, no lock, no I/O but the CAN and UDP
+// sockets (test_fw_daemon proves it with the allocation guard). Construction allocates.
+// Balancing of the legs (control/balancer.hpp) is not run here yet: the legs hold home.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "mimetic/control/contact_motion.hpp"
+#include "mimetic/control/homing_trajectory.hpp"
+#include "mimetic/control/kinematics.hpp"
+#include "mimetic/firmware/daemon/messages.hpp"
+#include "mimetic/firmware/rt/black_box.hpp"
+#include "mimetic/firmware/rt/latest_value.hpp"
+#include "mimetic/firmware/rt/periodic_thread.hpp"
+#include "mimetic/firmware/rt/spsc_ring.hpp"
+#include "mimetic/firmware/supervisor/marker_plausibility.hpp"
+#include "mimetic/firmware/supervisor/monitors.hpp"
+#include "mimetic/firmware/supervisor/supervisor.hpp"
+#include "mimetic/hal/mocap_receiver.hpp"
+#include "mimetic/hal/robot_io.hpp"
+#include "mimetic/learning/contact/primitive_references.hpp"
+#include "mimetic/learning/mocap/marker_set.hpp"
+
+namespace mimetic::firmware::daemon {
+
+/// One black-box row: the last seconds of state and commands (rt/black_box.hpp).
+struct LoopRecord {
+  std::uint64_t tick = 0;
+  std::int64_t nowNs = 0;
+  std::uint8_t state = 0;
+  std::uint32_t alarms = 0;
+  std::int16_t playing = -1;
+  float delta = 0.0F, force = 0.0F, mocapAgeMs = 0.0F;
+  std::array<float, kMaxDrivesTelemetry> q{}, target{};
+};
+inline constexpr std::size_t kBlackBoxRecords = 2500;  // 5 s at 2 ms
+using LoopBlackBox = rt::BlackBox<LoopRecord, kBlackBoxRecords>;
+
+using MocapRing = rt::SpscRing<hal::MocapFrame, 64>;
+using RequestRing = rt::SpscRing<OperatorRequest, 16>;
+
+/// What the loop is tuned with (mimeticd.yaml, daemon_config.hpp).
+struct LoopOptions {
+  double periodS = 0.002;
+  supervisor::MonitorConfig monitors;
+  HomingOptions homing;
+  ContactMotionParams contact;
+  Pose labToRobot;             ///< mocap lab frame -> robot world
+  double stopSeconds = 0.5;    ///< the controlled stop before Fault
+  double contactForceN = 2.0;  ///< |F| beyond this on a wrist counts as contact [N]
+  double settleSeconds = 1.0;  ///< back to home after a primitive
+  double engageSeconds = 0.5;  ///< blend from the current posture into a primitive's targets
+};
+
+/// What the loop reads and writes, all owned by the daemon and outliving the loop.
+struct LoopParts {
+  const RobotModel& robot;
+  const mocap::MarkerSet& markers;
+  const PrimitiveReferences& references;
+  hal::RobotIo& io;
+  hal::MocapReceiver* mocap = nullptr;  ///< none: no live markers
+  MocapRing& toSymbolic;
+  rt::LatestValue<Decision>& decisions;
+  rt::LatestValue<DampingRequest>& dampingRequests;
+  rt::LatestValue<DampingResult>& dampingResults;
+  RequestRing& requests;
+  rt::LatestValue<Telemetry>& telemetry;
+  LoopBlackBox& blackBox;
+  rt::LatestValue<Telemetry>* telemetryMirror = nullptr;  ///< a second reader (the session)
+};
+
+/// The simulated world's turn inside a tick (--sim): after the firmware's sends, before the next
+/// tick's receive. Real-time safe.
+class WorldStep {
+ public:
+  virtual ~WorldStep() = default;
+  virtual void step(std::int64_t nowNs) noexcept = 0;
+};
+
+/// One performed primitive, for the session summary (written by the loop; read after join()).
+struct PerformedPrimitive {
+  int robotLabel = -1;
+  int interaction = -1;
+  std::int64_t decidedAtNs = 0;     ///< capture time of the mocap frame that decided
+  std::int64_t partnerStartNs = 0;  ///< capture time where the partner's segment began
+  std::int64_t receivedAtNs = 0;    ///< when the loop took the decision
+  bool contact = false;             ///< a wrist felt more than contactForceN
+  double peakForceN = 0.0;
+  double closestPalmM = 1e9;  ///< robot palm (measured joints) to the partner's palm
+};
+
+class FirmwareLoop final : public rt::TickHandler {
+ public:
+  /// Sizes everything for `parts.robot` and the drives of `parts.io`. Throws
+  /// std::invalid_argument when a drive's joint is not a coordinate of the robot or a robot
+  /// marker is not in the marker set. Not real-time safe.
+  FirmwareLoop(const LoopParts& parts, const LoopOptions& options);
+  ~FirmwareLoop() override;
+
+  /// Before the loop runs (the daemon's boot and drive configuration): BootDone, then
+  /// DrivesConfigured once the tick has enabled every drive, or ConfigureFailed. Not RT.
+  void bootDone(bool drivesConfigured);
+  void setWorld(WorldStep* world) noexcept { world_ = world; }
+  /// Trained primitives are loaded (guard PrimitivesReady).
+  void setPrimitivesReady(bool ready) noexcept { primitivesReady_ = ready; }
+
+  rt::TickVerdict tick(const rt::TickTiming& timing) noexcept override;
+
+  const supervisor::Supervisor& supervisor() const noexcept { return supervisor_; }
+  /// The marker controller whose damping the 50 ms thread designs: its columns and inertia are
+  /// fixed at construction, so that thread may read them.
+  const MarkerController& markerController() const noexcept { return contact_.markerController(); }
+  /// The session's primitives (read only while the loop does not run).
+  const std::vector<PerformedPrimitive>& performed() const noexcept { return performed_; }
+  std::uint64_t staleDampingTicks() const noexcept { return staleDampingTicks_; }
+  std::uint64_t dampingUpdates() const noexcept { return dampingUpdates_; }
+
+ private:
+  void readInputs(std::int64_t now) noexcept;
+  void readMocap(std::int64_t now) noexcept;
+  void checkMonitors(const rt::TickTiming& timing, std::int64_t now) noexcept;
+  void handleRequests(std::uint64_t tick) noexcept;
+  void onStateEntry(supervisor::State s, std::int64_t now) noexcept;
+  void runController(std::int64_t now) noexcept;
+  void interaction(std::int64_t now) noexcept;
+  void startPrimitive(const Decision& d, std::int64_t now) noexcept;
+  void partnerHands(ContactInputs& in) noexcept;
+  void planHoming(const Eigen::VectorXd& from, std::int64_t now) noexcept;
+  void exchangeDamping(std::uint64_t tick) noexcept;
+  void publish(const rt::TickTiming& timing, std::int64_t now) noexcept;
+  supervisor::Guards guards() const noexcept;
+  void handle(const supervisor::Event& e, std::uint64_t tick) noexcept;
+
+  LoopParts parts_;
+  LoopOptions options_;
+  WorldStep* world_ = nullptr;
+  bool primitivesReady_ = false;
+  supervisor::Supervisor supervisor_;
+  supervisor::MonitorState monitorState_;
+  supervisor::Alarms alarms_;
+  std::unique_ptr<supervisor::MarkerPlausibility> plausibility_;
+  supervisor::ExclusionMask exclusion_;
+
+  // Drives <-> robot coordinates.
+  std::vector<int> driveCoordinate_;
+  std::array<int, 2> sensorOfSide_{-1, -1};
+  Eigen::VectorXd qMeasured_, qTarget_, qHome_, velocityLimits_;
+  std::vector<double> driveTargets_;
+  Pose base0_;
+
+  // Controllers.
+  HomingTrajectory homing_;
+  std::int64_t homingStartNs_ = 0;
+  ContactMotionController contact_;
+  KinematicsData kin_;
+  Eigen::Matrix3Xd targets_, startMarkers_;
+  std::vector<std::uint8_t> visible_;
+  ContactInputs contactIn_;
+  int playing_ = -1;
+  std::int64_t playStartNs_ = 0;
+  bool settling_ = false;
+  std::uint64_t lastDecisionId_ = 0;
+  Decision decision_;
+  std::uint64_t decisionSeq_ = 0;
+
+  // Mocap.
+  hal::MocapFrame frame_{}, previousFrame_{};
+  bool haveFrame_ = false, havePrevious_ = false;
+  std::int64_t frameReceivedNs_ = 0;
+  std::uint64_t framesSeen_ = 0;
+  std::array<Eigen::Vector3d, kMaxMarkers> markerPos_{};
+  std::array<bool, kMaxMarkers> markerVisible_{};
+  std::array<Eigen::Vector3d, kMaxMarkers> previousPos_{};
+  std::array<bool, kMaxMarkers> previousVisible_{};
+  std::array<int, 6> handMarkers_{};  // r_wrist_a, r_wrist_b, r_hand, l_wrist_a, l_wrist_b, l_hand
+
+  // Damping from the 50 ms thread.
+  DampingMatrix damping_;
+  std::uint64_t dampingSeq_ = 0;
+  std::int64_t dampingAtNs_ = 0;
+  std::uint64_t staleDampingTicks_ = 0, dampingUpdates_ = 0;
+  DampingRequest dampingRequest_;
+  DampingResult dampingResult_;
+
+  // Operator.
+  bool armedRequest_ = false, estop_ = false;
+  std::int64_t stopStartNs_ = 0;
+  supervisor::State lastState_ = supervisor::State::Boot;
+
+  std::vector<PerformedPrimitive> performed_;
+  Telemetry telemetry_;
+  std::uint64_t overruns_ = 0;
+  double lastForce_ = 0.0;
+};
+
+}  // namespace mimetic::firmware::daemon

@@ -1,0 +1,87 @@
+#pragma once
+// What the firmware's threads hand each other (rt/spsc_ring.hpp, rt/latest_value.hpp): plain,
+// fixed-size, trivially copyable values, so a hand-over is a copy and never an allocation.
+//
+//   loop -> damping thread   DampingRequest   (latest value, every 50 ms)
+//   damping thread -> loop   DampingResult    (latest value)
+//   loop -> symbolic layer   hal::MocapFrame  (SPSC ring, every accepted frame)
+//   symbolic layer -> loop   Decision         (latest value)
+//   shell -> loop            OperatorRequest  (SPSC ring)
+//   loop -> shell, summary   Telemetry        (latest value, every tick)
+
+#include <array>
+#include <cstdint>
+
+#include "mimetic/control/control_types.hpp"
+#include "mimetic/firmware/supervisor/supervisor_types.hpp"
+
+namespace mimetic::firmware::daemon {
+
+inline constexpr int kMaxJoints = 64;
+inline constexpr int kMaxMarkers = 64;
+inline constexpr int kMaxDrivesTelemetry = 32;
+
+/// The posture the damping thread designs D for (sec. 3.1): the marker controller's state.
+struct DampingRequest {
+  std::uint64_t stamp = 0;  ///< the tick it was taken at
+  int nq = 0;
+  std::array<double, kMaxJoints> q{};
+  std::array<double, 3> baseP{};
+  std::array<double, 9> baseR{};  ///< column-major
+  int markers = 0;
+  std::array<std::uint8_t, kMaxMarkers> visible{};
+};
+
+/// D for the marker controller, as plain numbers (column-major, n x n).
+struct DampingResult {
+  std::uint64_t stamp = 0;  ///< the request's tick
+  int n = 0;
+  std::array<double, static_cast<std::size_t>(kMaxControlDofs) * kMaxControlDofs> D{};
+};
+
+/// The symbolic layer's latest decision (interaction_tracker.hpp's StrategyDecision, flat).
+struct Decision {
+  enum class Kind : std::uint8_t { Rest, Pending, Act, Unknown };
+  Kind kind = Kind::Rest;
+  int interaction = -1;   ///< index in the interaction library
+  int robotLabel = -1;    ///< the robot's motion primitive (interactionMotions() order)
+  int partnerLabel = -1;  ///< the partner's latest recognized primitive (-2 unknown, -1 none)
+  std::uint8_t correspondence = 0;
+  double margin = 0.0;
+  std::uint64_t decisionId = 0;     ///< increments with every new Act decision
+  std::int64_t decidedAtNs = 0;     ///< mocap capture time of the frame that decided
+  std::int64_t partnerStartNs = 0;  ///< capture time where the decided segment began
+};
+
+/// An operator's request from the shell (or the simulated operator of --sim).
+struct OperatorRequest {
+  enum class Kind : std::uint8_t { Mode, Estop, Reset, SetGain, RecordStart, RecordStop };
+  Kind kind = Kind::Mode;
+  supervisor::EventType modeEvent = supervisor::EventType::RequestIdle;  ///< Kind::Mode
+  int gain = -1;       ///< Kind::SetGain: index in the gain table
+  double value = 0.0;  ///< Kind::SetGain
+  bool armed = false;  ///< the shell was armed when it was sent
+};
+
+/// What the loop shows the shell and the summary, refreshed every tick.
+struct Telemetry {
+  std::uint64_t tick = 0;
+  std::int64_t nowNs = 0;
+  supervisor::State state = supervisor::State::Boot;
+  std::uint32_t alarms = 0;  ///< Alarms::raisedMask()
+  int drives = 0;
+  std::array<double, kMaxDrivesTelemetry> q{}, target{};
+  std::array<std::uint16_t, kMaxDrivesTelemetry> faultBits{};
+  std::array<std::array<double, 6>, 2> wrench{};  ///< right, left (sensor frame)
+  std::uint64_t mocapFrames = 0;
+  double mocapAgeMs = 0.0;
+  std::uint32_t markersUsable = 0;
+  double dampingAgeMs = 0.0;
+  int playing = -1;               ///< the robot primitive being performed, -1 none
+  double playTime = 0.0;          ///< [s] into it
+  std::array<double, 2> delta{};  ///< hand-spring weights
+  double contactForce = 0.0;      ///< |F| on the sensors beyond the hands' weight [N]
+  std::uint64_t overruns = 0;
+};
+
+}  // namespace mimetic::firmware::daemon

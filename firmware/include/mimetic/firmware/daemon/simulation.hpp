@@ -1,0 +1,122 @@
+#pragma once
+// mimeticd --sim: the firmware drives a simulated robot and meets a simulated partner.
+//
+// SimulatedRobot: the robot's CAN devices (tools/plant: CiA 402 drives, ATI F/T sensors) on
+// in-process buses, stepped inside the loop's tick after the firmware's sends (WorldStep), with
+// the partner's palms as the contact bodies the wrist sensors feel.
+//
+// SimulatedPartner (its own thread, real time): a synthetic person (learning/mocap) facing the
+// robot who starts interactions in random order -- the high ten, the high fives, and the
+// requests of the low ten, low fives and fist hitting -- resting with the hands down in between,
+// stepping to where each interaction is done (the nominal place the robot's primitive was
+// learned at, plus a random offset), with its own body, speed and timing. Like a person waiting
+// for a high five, it holds its hands at their farthest reach until the robot's palm meets them
+// (or a timeout). Its markers go to the firmware as the motion-capture stream, UDP datagrams at
+// 100 Hz to the daemon's mocap port (hal/mocap_stream.hpp), exactly as a Vicon bridge sends them.
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "mimetic/firmware/daemon/firmware_loop.hpp"
+#include "mimetic/hal/can/inprocess_bus.hpp"
+#include "mimetic/hal/udp_socket.hpp"
+#include "mimetic/plant/plant.hpp"
+
+namespace mimetic::firmware::daemon {
+
+/// The partner's palms in the robot world, for the contact bodies (partner -> world step).
+struct PartnerPalms {
+  std::array<bool, 2> valid{};               ///< right, left
+  std::array<std::array<double, 3>, 2> p{};  ///< [m]
+};
+/// The robot's palms in the world as the plant's joints place them (world step -> partner).
+struct RobotPalms {
+  std::array<std::array<double, 3>, 2> p{};
+};
+
+class SimulatedRobot final : public WorldStep {
+ public:
+  /// Buses for `can`, the plant with `robot` (contact model), starting at the robot's home
+  /// posture offset by `initialOffsetRad` on every joint (Homing then has work to do).
+  SimulatedRobot(const hal::bus::CanConfig& can, const RobotModel& robot,
+                 double initialOffsetRad = 0.1);
+  ~SimulatedRobot() override;
+  /// The master's channel factory (RobotIo's constructor argument).
+  hal::ChannelFactory masterChannels();
+  void step(std::int64_t nowNs) noexcept override;
+  plant::Plant& plant() noexcept { return *plant_; }
+  rt::LatestValue<PartnerPalms>& partnerPalms() noexcept { return partnerPalms_; }
+  rt::LatestValue<RobotPalms>& robotPalms() noexcept { return robotPalms_; }
+  double peakContactDepth() const noexcept { return peakDepth_; }
+
+ private:
+  const RobotModel& robot_;
+  hal::bus::CanConfig can_;
+  std::vector<std::unique_ptr<hal::can::InProcessBus>> buses_;
+  std::unique_ptr<plant::Plant> plant_;
+  Pose base0_, base0Inverse_;
+  rt::LatestValue<PartnerPalms> partnerPalms_;
+  rt::LatestValue<RobotPalms> robotPalms_;
+  std::uint64_t partnerSeq_ = 0;
+  PartnerPalms palms_;
+  const std::string right_ = "right", left_ = "left";
+  double stiffness_ = 2000.0, radius_ = 0.04;
+  double peakDepth_ = 0.0;
+  std::uint64_t steps_ = 0;
+};
+
+/// One interaction the partner started (ground truth for the summary).
+struct PartnerAction {
+  mocap::Motion motion = mocap::Motion::HomePositioning;
+  std::int64_t startNs = 0, endNs = 0;               ///< capture times of its first and last frame
+  bool heldForContact = false;                       ///< the robot's palm met the held hand
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  ///< from the nominal place [m]
+};
+
+struct PartnerOptions {
+  unsigned seed = 1;
+  double restMin = 2.5, restMax = 4.0;  ///< [s] between interactions
+  double placeJitter = 0.08;            ///< [m] per horizontal axis, uniform
+  double holdTimeout = 3.0;             ///< [s] holding the hands out for the robot
+  double meetDistance = 0.07;           ///< [m] palm to palm counts as met
+  std::uint16_t port = 0;               ///< the daemon's mocap port on 127.0.0.1
+};
+
+class SimulatedPartner {
+ public:
+  SimulatedPartner(const mocap::MarkerSet& set, const PrimitiveReferences& references,
+                   SimulatedRobot& world, const PartnerOptions& options);
+  ~SimulatedPartner();
+  SimulatedPartner(const SimulatedPartner&) = delete;
+  SimulatedPartner& operator=(const SimulatedPartner&) = delete;
+  void start();
+  void stop();
+  /// Read after stop().
+  const std::vector<PartnerAction>& actions() const noexcept { return actions_; }
+  std::uint64_t framesSent() const noexcept { return sent_; }
+
+ private:
+  void run();
+  void sendFrame(std::int64_t now, const std::vector<Eigen::Vector3d>& pos,
+                 const std::vector<std::uint8_t>& vis);
+
+  const mocap::MarkerSet& set_;
+  const PrimitiveReferences& refs_;
+  SimulatedRobot& world_;
+  PartnerOptions options_;
+  std::mt19937 rng_;
+  hal::UdpSocket socket_;
+  std::vector<PartnerAction> actions_;
+  std::uint64_t sent_ = 0;
+  std::uint32_t sequence_ = 0;
+  std::atomic<bool> running_{false};
+  std::thread thread_;
+};
+
+}  // namespace mimetic::firmware::daemon

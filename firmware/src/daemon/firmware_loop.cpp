@@ -1,0 +1,542 @@
+#include "mimetic/firmware/daemon/firmware_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "mimetic/control/balancer.hpp"
+
+namespace mimetic::firmware::daemon {
+
+namespace {
+
+using supervisor::Controller;
+using supervisor::Event;
+using supervisor::EventType;
+using supervisor::State;
+
+constexpr double kTargetMarginRad = 0.01;
+
+double seconds(std::int64_t ns) noexcept {
+  return static_cast<double>(ns) * 1e-9;
+}
+
+// The rigid bodies of the human marker set for the safety layer: the head, the pelvis and the
+// upper trunk each keep their markers' distances; arms and hands are checked for jumps only.
+std::uint8_t bodyOf(const std::string& id) {
+  if (id.rfind("head_", 0) == 0) return 0;
+  if (id.rfind("pelvis_", 0) == 0) return 1;
+  if (id == "chest" || id == "back") return 2;
+  return supervisor::kNoBody;
+}
+
+}  // namespace
+
+FirmwareLoop::FirmwareLoop(const LoopParts& parts, const LoopOptions& options)
+    : parts_(parts), options_(options), contact_(parts.robot, options.contact), kin_(parts.robot) {
+  const RobotModel& robot = parts.robot;
+  const hal::bus::CanConfig& can = parts.io.config();
+  for (const hal::bus::DriveSpec& d : can.drives) {
+    const int c = robot.coordinateIndex(d.joint);
+    if (c < 0) {
+      throw std::invalid_argument("drive '" + d.joint + "' (bus " + d.bus +
+                                  ") is not a joint of robot '" + robot.name + "'");
+    }
+    driveCoordinate_.push_back(c);
+  }
+  if (driveCoordinate_.size() > static_cast<std::size_t>(kMaxDrivesTelemetry)) {
+    throw std::invalid_argument("mimeticd supports up to " + std::to_string(kMaxDrivesTelemetry) +
+                                " drives, the CAN config has " +
+                                std::to_string(driveCoordinate_.size()));
+  }
+  for (std::size_t s = 0; s < can.sensors.size(); ++s) {
+    sensorOfSide_[can.sensors[s].wrist == "left" ? 1 : 0] = static_cast<int>(s);
+  }
+  qHome_ = robot.home.size() == robot.nq() ? robot.home : Eigen::VectorXd::Zero(robot.nq());
+  qMeasured_ = qHome_;
+  qTarget_ = qHome_;
+  driveTargets_.assign(driveCoordinate_.size(), 0.0);
+  base0_ = standingBasePose(robot, qHome_);
+
+  const int nm = static_cast<int>(robot.markers.size());
+  targets_.setZero(3, nm);
+  startMarkers_.setZero(3, nm);
+  visible_.assign(static_cast<std::size_t>(nm), 0);
+  const char* hands[6] = {"r_wrist_a", "r_wrist_b", "r_hand", "l_wrist_a", "l_wrist_b", "l_hand"};
+  for (int i = 0; i < 6; ++i) {
+    handMarkers_[static_cast<std::size_t>(i)] = parts.markers.index(hands[i]);
+    if (handMarkers_[static_cast<std::size_t>(i)] < 0) {
+      throw std::invalid_argument(std::string("marker set '") + parts.markers.name + "' has no '" +
+                                  hands[i] + "' marker (the partner's hands)");
+    }
+  }
+  supervisor::MarkerPlausibilityConfig pc;
+  pc.markerCount = std::min<std::size_t>(parts.markers.markers.size(), supervisor::kMaxMarkers);
+  for (std::size_t i = 0; i < pc.markerCount; ++i) pc.body[i] = bodyOf(parts.markers.markers[i].id);
+  pc.learnFrames = 50;
+  plausibility_ = std::make_unique<supervisor::MarkerPlausibility>(pc);
+  performed_.reserve(4096);
+  velocityLimits_.resize(robot.nq());
+  for (int j = 0; j < robot.nq(); ++j) {
+    velocityLimits_[j] = robot.coordinates[static_cast<std::size_t>(j)].velocity;
+  }
+  homing_.plan(qHome_, qHome_, velocityLimits_, options.homing);
+  damping_ = contact_.markerController().damping();
+}
+
+FirmwareLoop::~FirmwareLoop() = default;
+
+void FirmwareLoop::bootDone(bool drivesConfigured) {
+  handle(Event::of(EventType::BootDone), 0);
+  if (!drivesConfigured) handle(Event::of(EventType::ConfigureFailed), 0);
+}
+
+void FirmwareLoop::handle(const Event& e, std::uint64_t tick) noexcept {
+  supervisor_.handle(e, guards(), tick);
+}
+
+supervisor::Guards FirmwareLoop::guards() const noexcept {
+  supervisor::Guards g;
+  g.shellArmed = armedRequest_;
+  g.drivesEnabled = parts_.io.allEnabled();
+  g.alarmsClear = supervisor::alarmsClear(alarms_);
+  g.mocapFresh = haveFrame_ && exclusion_.usableCount() >= options_.monitors.minUsableMarkers;
+  g.primitivesReady = primitivesReady_;
+  g.faultsCleared = supervisor::faultsCleared(alarms_) && parts_.io.healthy();
+  g.estopReleased = !estop_;
+  return g;
+}
+
+void FirmwareLoop::readInputs(std::int64_t now) noexcept {
+  parts_.io.receive(static_cast<std::uint64_t>(now));
+  for (std::size_t d = 0; d < driveCoordinate_.size(); ++d) {
+    const hal::canopen::DriveFeedback& f = parts_.io.feedback(d);
+    if (f.received) qMeasured_[driveCoordinate_[d]] = f.position;
+  }
+  readMocap(now);
+}
+
+void FirmwareLoop::readMocap(std::int64_t now) noexcept {
+  if (parts_.mocap == nullptr) return;
+  const std::uint64_t before = parts_.mocap->stats().accepted;
+  parts_.mocap->poll();
+  if (parts_.mocap->stats().accepted == before) return;
+  previousFrame_ = frame_;
+  havePrevious_ = haveFrame_;
+  previousPos_ = markerPos_;
+  previousVisible_ = markerVisible_;
+  frame_ = parts_.mocap->latest();
+  haveFrame_ = true;
+  frameReceivedNs_ = now;
+  ++framesSeen_;
+  parts_.toSymbolic.tryPush(frame_);  // a full ring drops the frame: the layer is behind
+  // The software safety layer: detached, mislabeled or jumping markers are excluded.
+  markerVisible_.fill(false);
+  for (std::uint16_t i = 0; i < frame_.count; ++i) {
+    const hal::StreamMarker& m = frame_.markers[i];
+    if (m.id >= kMaxMarkers) continue;
+    markerVisible_[m.id] = m.visible;
+    markerPos_[m.id] = options_.labToRobot * Eigen::Vector3d(m.x, m.y, m.z);
+  }
+  plausibility_->check(markerPos_.data(), markerVisible_.data(),
+                       std::min<std::size_t>(parts_.markers.markers.size(), kMaxMarkers),
+                       exclusion_);
+}
+
+void FirmwareLoop::checkMonitors(const rt::TickTiming& timing, std::int64_t now) noexcept {
+  supervisor::MonitorInputs in;
+  const RobotModel& robot = parts_.robot;
+  in.driveCount = driveCoordinate_.size();
+  for (std::size_t d = 0; d < driveCoordinate_.size(); ++d) {
+    const hal::canopen::DriveFaults& f = parts_.io.faults(d);
+    const hal::canopen::DriveFeedback& fb = parts_.io.feedback(d);
+    const std::uint32_t bit = 1U << d;
+    if ((f.bits &
+         (hal::canopen::drive_fault::kDriveFault | hal::canopen::drive_fault::kTransitionTimeout |
+          hal::canopen::drive_fault::kBadFrame | hal::canopen::drive_fault::kBadCommand |
+          hal::canopen::drive_fault::kNmtState)) != 0) {
+      in.driveFaultMask |= bit;
+    }
+    if ((f.bits & hal::canopen::drive_fault::kEmergency) != 0) in.emcyMask |= bit;
+    if ((f.bits & hal::canopen::drive_fault::kHeartbeatLost) != 0) in.heartbeatLostMask |= bit;
+    in.staleFeedbackCycles[d] = static_cast<std::uint16_t>(std::min<std::uint32_t>(
+        (f.bits & hal::canopen::drive_fault::kFeedbackStale) != 0 ? 0xFFFF : fb.staleCycles,
+        0xFFFF));
+    const Coordinate& c = robot.coordinates[static_cast<std::size_t>(driveCoordinate_[d])];
+    in.q[d] = fb.position;
+    in.qd[d] = fb.velocity;
+    in.qMin[d] = c.lower;
+    in.qMax[d] = c.upper;
+    in.qdMax[d] = c.velocity > 0.0 ? c.velocity : 10.0;
+  }
+  in.jointCount = driveCoordinate_.size();
+  for (int side = 0; side < 2; ++side) {
+    const int s = sensorOfSide_[static_cast<std::size_t>(side)];
+    if (s < 0) continue;
+    const hal::SensorState& st = parts_.io.sensorState(static_cast<std::size_t>(s));
+    in.ftSaturated[static_cast<std::size_t>(side)] =
+        st.status == hal::ft::NetCanOemReader::Status::Saturated;
+    in.ftSilent[static_cast<std::size_t>(side)] = st.silent;
+  }
+  in.mocapAgeMs = haveFrame_ ? static_cast<double>(now - frameReceivedNs_) * 1e-6 : 1e9;
+  in.markerExcludedMask = exclusion_.excluded;
+  in.markersUsable = static_cast<std::uint32_t>(exclusion_.usableCount());
+  in.loopOverrunFault = timing.overrunFault;
+  in.dampingAgeMs = static_cast<double>(now - dampingAtNs_) * 1e-6;
+  const supervisor::Commands& cmd = supervisor_.commands();
+  in.markersInUse = cmd.usesMarkers;
+  in.ftInUse = cmd.usesForceTorque;
+  alarms_ = supervisor::evaluateMonitors(options_.monitors, in, monitorState_);
+  if (supervisor::atLeast(alarms_.worst(), supervisor::Reaction::SafeStop)) {
+    handle(supervisor::alarmEvent(alarms_), timing.index);
+  }
+}
+
+void FirmwareLoop::handleRequests(std::uint64_t tick) noexcept {
+  OperatorRequest r;
+  while (parts_.requests.tryPop(r)) {
+    armedRequest_ = r.armed;
+    switch (r.kind) {
+      case OperatorRequest::Kind::Mode:
+        handle(Event::of(r.modeEvent), tick);
+        break;
+      case OperatorRequest::Kind::Estop:
+        estop_ = true;
+        handle(Event::of(EventType::Estop), tick);
+        break;
+      case OperatorRequest::Kind::Reset:
+        estop_ = false;
+        if (supervisor_.state() == State::Fault) parts_.io.clearFaults();
+        handle(Event::of(EventType::Reset), tick);
+        break;
+      default:
+        break;  // gains and recording: the daemon applies them outside the loop
+    }
+    armedRequest_ = false;
+  }
+}
+
+void FirmwareLoop::onStateEntry(State s, std::int64_t now) noexcept {
+  switch (s) {
+    case State::Configuring:
+      parts_.io.clearFaults();
+      break;
+    case State::Homing:
+      planHoming(qMeasured_, now);
+      break;
+    case State::Interaction:
+    case State::Imitation:
+    case State::Teaching:
+      // Hands unloaded at home: the sensors' zero, and the estimator's bias for that zero.
+      for (int side = 0; side < 2; ++side) {
+        const int sensor = sensorOfSide_[static_cast<std::size_t>(side)];
+        if (sensor >= 0) parts_.io.tare(static_cast<std::size_t>(sensor));
+      }
+      contact_.reset(qMeasured_, base0_);
+      contact_.markerController().setDamping(damping_);
+      for (int side = 0; side < 2; ++side) {
+        contact_.externalTorque().setBias(static_cast<Side>(side), WristWrench{}, qMeasured_,
+                                          base0_);
+      }
+      playing_ = -1;
+      settling_ = false;
+      qTarget_ = qMeasured_;
+      break;
+    case State::Stopping:
+    case State::SafeStop:
+      qTarget_ = qMeasured_;  // hold where the joints are
+      stopStartNs_ = now;
+      playing_ = -1;
+      break;
+    default:
+      break;
+  }
+}
+
+void FirmwareLoop::planHoming(const Eigen::VectorXd& from, std::int64_t now) noexcept {
+  // Planned once at construction with these sizes, so a new plan only assigns (no allocation);
+  // a non-finite start (a drive that never reported) holds where the targets are instead.
+  // plan() throws only on sizes and options, both fixed and checked at construction.
+  homing_.plan(from.allFinite() ? from : qTarget_, qHome_, velocityLimits_, options_.homing);
+  homingStartNs_ = now;
+}
+
+void FirmwareLoop::partnerHands(ContactInputs& in) noexcept {
+  for (auto& p : in.partner) p.valid = false;
+  if (!haveFrame_ || playing_ < 0) return;
+  const PrimitiveReference& ref = parts_.references.primitives[static_cast<std::size_t>(playing_)];
+  const double dt = havePrevious_ ? seconds(static_cast<std::int64_t>(frame_.captureTimeNs) -
+                                            static_cast<std::int64_t>(previousFrame_.captureTimeNs))
+                                  : 0.0;
+  const auto palmOf = [&](const std::array<Eigen::Vector3d, kMaxMarkers>& pos, int hand) {
+    const auto id = [&](int k) {
+      return static_cast<std::size_t>(handMarkers_[static_cast<std::size_t>(3 * hand + k)]);
+    };
+    const Eigen::Vector3d wrist = 0.5 * (pos[id(0)] + pos[id(1)]);
+    return Eigen::Vector3d(wrist + 0.6 * (pos[id(2)] - wrist));
+  };
+  for (int side = 0; side < 2; ++side) {
+    const int hand = ref.partnerHand[static_cast<std::size_t>(side)];
+    if (hand < 0) continue;
+    bool usable = true, before = havePrevious_ && dt > 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const auto id =
+          static_cast<std::size_t>(handMarkers_[static_cast<std::size_t>(3 * hand + k)]);
+      usable = usable && exclusion_.isUsable(id);
+      before = before && previousVisible_[id];
+    }
+    if (!usable) continue;
+    PartnerHand& p = in.partner[static_cast<std::size_t>(side)];
+    p.palm = palmOf(markerPos_, hand);
+    p.velocity = before ? Eigen::Vector3d((p.palm - palmOf(previousPos_, hand)) / dt)
+                        : Eigen::Vector3d::Zero();
+    p.wristA =
+        markerPos_[static_cast<std::size_t>(handMarkers_[static_cast<std::size_t>(3 * hand)])];
+    p.wristB =
+        markerPos_[static_cast<std::size_t>(handMarkers_[static_cast<std::size_t>(3 * hand + 1)])];
+    p.valid = true;
+  }
+}
+
+void FirmwareLoop::startPrimitive(const Decision& d, std::int64_t now) noexcept {
+  playing_ = d.robotLabel;
+  playStartNs_ = now;
+  settling_ = false;
+  // Blend from where the robot's markers are now into the primitive's targets.
+  forwardKinematics(parts_.robot, kin_, contact_.equilibrium().base, contact_.commanded());
+  computeMarkerPositions(parts_.robot, kin_);
+  startMarkers_ = kin_.markerPosition;
+  if (performed_.size() < performed_.capacity()) {
+    PerformedPrimitive p;
+    p.robotLabel = d.robotLabel;
+    p.interaction = d.interaction;
+    p.decidedAtNs = d.decidedAtNs;
+    p.partnerStartNs = d.partnerStartNs;
+    p.receivedAtNs = now;
+    performed_.push_back(p);
+  }
+}
+
+void FirmwareLoop::interaction(std::int64_t now) noexcept {
+  // A new decision starts the robot's primitive, unless one is being performed.
+  const Decision* latest = parts_.decisions.latest(decisionSeq_);
+  if (latest != nullptr) decision_ = *latest;
+  const int home = 0;  // Home Positioning's label (interactionMotions() order)
+  if (decision_.kind == Decision::Kind::Act && decision_.decisionId != lastDecisionId_ &&
+      playing_ < 0 && decision_.robotLabel > home &&
+      decision_.robotLabel < static_cast<int>(parts_.references.primitives.size())) {
+    lastDecisionId_ = decision_.decisionId;
+    startPrimitive(decision_, now);
+  }
+  ContactInputs& in = contactIn_;
+  in.reshape = true;
+  for (int side = 0; side < 2; ++side) {
+    const int s = sensorOfSide_[static_cast<std::size_t>(side)];
+    WristWrench& w = in.measured[static_cast<std::size_t>(side)];
+    if (s < 0) continue;
+    const hal::ft::Wrench& f = parts_.io.wrench(static_cast<std::size_t>(s));
+    w.force = Eigen::Vector3d(f[0], f[1], f[2]);
+    w.torque = Eigen::Vector3d(f[3], f[4], f[5]);
+  }
+  if (playing_ >= 0) {
+    const PrimitiveReference& ref =
+        parts_.references.primitives[static_cast<std::size_t>(playing_)];
+    const double t = seconds(now - playStartNs_);
+    ref.targetsAt(t, targets_, visible_);
+    const double e = std::clamp(t / options_.engageSeconds, 0.0, 1.0);
+    const double blend = e * e * (3.0 - 2.0 * e);
+    for (Eigen::Index i = 0; i < targets_.cols(); ++i) {
+      targets_.col(i) = startMarkers_.col(i) + blend * (targets_.col(i) - startMarkers_.col(i));
+    }
+    partnerHands(in);
+    for (int side = 0; side < 2; ++side) {
+      in.expectedDistance[static_cast<std::size_t>(side)] =
+          ref.expectedDistance(static_cast<Side>(side), t);
+    }
+    contact_.step(targets_, visible_, in, options_.periodS);
+    qTarget_ = contact_.commanded();
+    // The contact force: the wrists' readings less the hands' own weight (sec. 5.1's estimate).
+    lastForce_ = std::max(contact_.externalTorque().externalWrench(Side::Right).head<3>().norm(),
+                          contact_.externalTorque().externalWrench(Side::Left).head<3>().norm());
+    // What the session reports: contact felt by the wrists, how close the palms came.
+    PerformedPrimitive& p = performed_.back();
+    if (lastForce_ > options_.contactForceN) p.contact = true;
+    p.peakForceN = std::max(p.peakForceN, lastForce_);
+    forwardKinematics(parts_.robot, kin_, base0_, qMeasured_);
+    for (int side = 0; side < 2; ++side) {
+      if (!in.partner[static_cast<std::size_t>(side)].valid) continue;
+      const Hand& h = parts_.robot.hands[static_cast<std::size_t>(side)];
+      const double d = (kin_.linkPose[static_cast<std::size_t>(h.link)].p -
+                        in.partner[static_cast<std::size_t>(side)].palm)
+                           .norm();
+      p.closestPalmM = std::min(p.closestPalmM, d);
+    }
+    if (t > ref.duration()) {
+      playing_ = -1;
+      settling_ = true;
+      planHoming(qTarget_, now);
+    }
+    return;
+  }
+  lastForce_ = 0.0;
+  if (settling_) {
+    homing_.sample(seconds(now - homingStartNs_), qTarget_);
+    if (seconds(now - homingStartNs_) > homing_.duration()) settling_ = false;
+    contact_.reset(qTarget_, base0_);
+    contact_.markerController().setDamping(damping_);
+  }
+}
+
+void FirmwareLoop::runController(std::int64_t now) noexcept {
+  const supervisor::Commands& cmd = supervisor_.commands();
+  switch (cmd.controller) {
+    case Controller::HomingTrajectory: {
+      const double t = seconds(now - homingStartNs_);
+      homing_.sample(t, qTarget_);
+      if (t > homing_.duration()) handle(Event::of(EventType::HomingDone), 0);
+      break;
+    }
+    case Controller::Interaction:
+    case Controller::MarkerImitation:
+      interaction(now);
+      break;
+    case Controller::CompliantHold:
+      if (supervisor_.state() == State::Stopping &&
+          seconds(now - stopStartNs_) > options_.stopSeconds) {
+        handle(Event::of(EventType::ControlledStopDone), 0);
+      }
+      break;
+    case Controller::HoldPosition:
+    case Controller::None:
+      break;
+  }
+  // The drives: enabled as the state commands (Configuring enables them: the CiA 402 power-up
+  // is the last step of configuring, the targets then re-seeded from the measured position),
+  // the targets from q_c.
+  if (supervisor_.state() == State::Configuring) {
+    if (!parts_.io.allEnabled()) parts_.io.enable(static_cast<std::uint64_t>(now));
+    qTarget_ = qMeasured_;
+  } else if (cmd.drivesEnabled) {
+    if (!parts_.io.allEnabled()) parts_.io.enable(static_cast<std::uint64_t>(now));
+  } else if (supervisor_.state() == State::Fault) {
+    parts_.io.disable(static_cast<std::uint64_t>(now));
+  }
+  // Targets inside the joints' limits, with a margin the drives' position loops can overshoot
+  // into (the monitors trip beyond the limits themselves).
+  for (std::size_t d = 0; d < driveCoordinate_.size(); ++d) {
+    const int c = driveCoordinate_[d];
+    const Coordinate& j = parts_.robot.coordinates[static_cast<std::size_t>(c)];
+    const double q = cmd.drivesEnabled ? qTarget_[c] : qMeasured_[c];
+    driveTargets_[d] = std::clamp(q, j.lower + kTargetMarginRad, j.upper - kTargetMarginRad);
+  }
+  parts_.io.send(driveTargets_, static_cast<std::uint64_t>(now));
+}
+
+void FirmwareLoop::exchangeDamping(std::uint64_t tick) noexcept {
+  // Hand the posture to the 50 ms thread and take its newest D (the last valid one stays).
+  const MarkerControlState& s = contact_.equilibrium();
+  DampingRequest& r = dampingRequest_;
+  r.stamp = tick;
+  r.nq = static_cast<int>(std::min<Eigen::Index>(s.q.size(), kMaxJoints));
+  for (int j = 0; j < r.nq; ++j) r.q[static_cast<std::size_t>(j)] = s.q[j];
+  for (int k = 0; k < 3; ++k) r.baseP[static_cast<std::size_t>(k)] = s.base.p[k];
+  for (int k = 0; k < 9; ++k) r.baseR[static_cast<std::size_t>(k)] = s.base.R.data()[k];
+  r.markers = static_cast<int>(std::min<std::size_t>(visible_.size(), kMaxMarkers));
+  for (int i = 0; i < r.markers; ++i) {
+    r.visible[static_cast<std::size_t>(i)] =
+        playing_ >= 0 ? visible_[static_cast<std::size_t>(i)] : 1;
+  }
+  if (tick % 5 == 0) parts_.dampingRequests.publish(r);  // 10 ms: the thread takes the newest
+  std::uint64_t seq = dampingSeq_;
+  if (parts_.dampingResults.readLatest(dampingResult_, seq) && seq != dampingSeq_) {
+    dampingSeq_ = seq;
+    const int n = dampingResult_.n;
+    if (n == contact_.markerController().dofs()) {
+      damping_.D = Eigen::Map<const Eigen::MatrixXd>(dampingResult_.D.data(), n, n);
+      damping_.stamp = dampingResult_.stamp;
+      damping_.valid = true;
+      if (contact_.markerController().setDamping(damping_)) {
+        dampingAtNs_ = telemetry_.nowNs;
+        ++dampingUpdates_;
+      }
+    }
+  }
+}
+
+void FirmwareLoop::publish(const rt::TickTiming& timing, std::int64_t now) noexcept {
+  Telemetry& t = telemetry_;
+  t.tick = timing.index;
+  t.nowNs = now;
+  t.state = supervisor_.state();
+  t.alarms = alarms_.raisedMask();
+  t.drives = static_cast<int>(driveCoordinate_.size());
+  for (std::size_t d = 0; d < driveCoordinate_.size(); ++d) {
+    t.q[d] = qMeasured_[driveCoordinate_[d]];
+    t.target[d] = driveTargets_[d];
+    t.faultBits[d] = parts_.io.faults(d).bits;
+  }
+  for (int side = 0; side < 2; ++side) {
+    const int s = sensorOfSide_[static_cast<std::size_t>(side)];
+    if (s >= 0)
+      t.wrench[static_cast<std::size_t>(side)] = parts_.io.wrench(static_cast<std::size_t>(s));
+  }
+  t.mocapFrames = framesSeen_;
+  t.mocapAgeMs = haveFrame_ ? static_cast<double>(now - frameReceivedNs_) * 1e-6 : -1.0;
+  t.markersUsable = static_cast<std::uint32_t>(exclusion_.usableCount());
+  t.dampingAgeMs = static_cast<double>(now - dampingAtNs_) * 1e-6;
+  t.playing = playing_;
+  t.playTime = playing_ >= 0 ? seconds(now - playStartNs_) : 0.0;
+  t.delta = {contact_.delta(Side::Right), contact_.delta(Side::Left)};
+  t.contactForce = lastForce_;
+  if (timing.missedPeriods > 0) ++overruns_;
+  t.overruns = overruns_;
+  parts_.telemetry.publish(t);
+  if (parts_.telemetryMirror != nullptr) parts_.telemetryMirror->publish(t);
+
+  LoopRecord rec;
+  rec.tick = timing.index;
+  rec.nowNs = now;
+  rec.state = static_cast<std::uint8_t>(t.state);
+  rec.alarms = t.alarms;
+  rec.playing = static_cast<std::int16_t>(playing_);
+  rec.delta = static_cast<float>(t.delta[0]);
+  rec.force = static_cast<float>(lastForce_);
+  rec.mocapAgeMs = static_cast<float>(t.mocapAgeMs);
+  for (std::size_t d = 0; d < driveCoordinate_.size(); ++d) {
+    rec.q[d] = static_cast<float>(t.q[d]);
+    rec.target[d] = static_cast<float>(t.target[d]);
+  }
+  parts_.blackBox.record(rec);
+}
+
+rt::TickVerdict FirmwareLoop::tick(const rt::TickTiming& timing) noexcept {
+  const std::int64_t now = timing.wakeNs;
+  telemetry_.nowNs = now;
+  if (dampingAtNs_ == 0) dampingAtNs_ = now;  // the configure-time D is fresh at the start
+  readInputs(now);
+  checkMonitors(timing, now);
+  handleRequests(timing.index);
+  if (supervisor_.state() == State::Configuring && parts_.io.allEnabled()) {
+    handle(Event::of(EventType::DrivesConfigured), timing.index);
+  }
+  if (supervisor_.state() != lastState_) {
+    if (supervisor_.state() == State::Fault || supervisor_.state() == State::Stopping ||
+        supervisor_.state() == State::SafeStop) {
+      parts_.blackBox.requestDump(static_cast<std::uint32_t>(supervisor_.state()));
+    }
+    onStateEntry(supervisor_.state(), now);
+    lastState_ = supervisor_.state();
+  }
+  exchangeDamping(timing.index);
+  if (!contact_.markerController().damping().valid ||
+      static_cast<double>(now - dampingAtNs_) * 1e-6 > options_.monitors.staleDampingLimitMs) {
+    ++staleDampingTicks_;
+  }
+  runController(now);
+  publish(timing, now);
+  if (world_ != nullptr) world_->step(now);
+  return rt::TickVerdict::kContinue;
+}
+
+}  // namespace mimetic::firmware::daemon

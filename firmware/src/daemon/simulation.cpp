@@ -1,0 +1,347 @@
+#include "mimetic/firmware/daemon/simulation.hpp"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+
+#include "mimetic/control/balancer.hpp"
+#include "mimetic/hal/mocap_stream.hpp"
+#include "mimetic/learning/interaction/paper_interactions.hpp"
+#include "mimetic/learning/mocap/synthetic_human.hpp"
+
+namespace mimetic::firmware::daemon {
+
+namespace {
+
+using mocap::Motion;
+
+std::int64_t monotonicNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+hal::can::InProcessEndpointConfig endpoint(const std::string& name) {
+  hal::can::InProcessEndpointConfig c;
+  c.name = name;
+  c.queueCapacity = 1024;
+  c.fd = false;
+  return c;
+}
+
+// The interactions a person starts (the robot answers): the symmetric ones and the requests.
+const std::vector<Motion>& starters() {
+  static const std::vector<Motion> m{
+      Motion::HighTen,           Motion::RightHandHighFive,       Motion::LeftHandHighFive,
+      Motion::LowTenRequest,     Motion::RightHandLowFiveRequest, Motion::LeftHandLowFiveRequest,
+      Motion::FistHittingRequest};
+  return m;
+}
+
+Eigen::Vector3d palmOf(const mocap::MarkerSet& set, const std::vector<Eigen::Vector3d>& p,
+                       bool right) {
+  const Eigen::Vector3d wrist =
+      0.5 * (p[static_cast<std::size_t>(set.index(right ? "r_wrist_a" : "l_wrist_a"))] +
+             p[static_cast<std::size_t>(set.index(right ? "r_wrist_b" : "l_wrist_b"))]);
+  return wrist +
+         0.6 * (p[static_cast<std::size_t>(set.index(right ? "r_hand" : "l_hand"))] - wrist);
+}
+
+}  // namespace
+
+// ---- the robot ----
+
+SimulatedRobot::SimulatedRobot(const hal::bus::CanConfig& can, const RobotModel& robot,
+                               double initialOffsetRad)
+    : robot_(robot), can_(can) {
+  for (const hal::bus::BusSpec& b : can_.buses) {
+    buses_.push_back(std::make_unique<hal::can::InProcessBus>(b.name));
+  }
+  plant::PlantOptions o;
+  o.robot = &robot;
+  const Eigen::VectorXd home =
+      robot.home.size() == robot.nq() ? robot.home : Eigen::VectorXd::Zero(robot.nq());
+  for (const hal::bus::DriveSpec& d : can_.drives) {
+    const int c = robot.coordinateIndex(d.joint);
+    if (c < 0) continue;
+    const Coordinate& j = robot.coordinates[static_cast<std::size_t>(c)];
+    o.initialJointRad[d.joint] = std::clamp(home[c] + initialOffsetRad, j.lower, j.upper);
+    if (j.velocity > 0.0) o.maxVelocityRadPerS[d.joint] = j.velocity;
+  }
+  plant_ = std::make_unique<plant::Plant>(
+      can_,
+      [this](const hal::bus::BusSpec& b) -> std::unique_ptr<hal::can::CanChannel> {
+        for (std::size_t i = 0; i < can_.buses.size(); ++i) {
+          if (can_.buses[i].name == b.name) {
+            return std::make_unique<hal::can::InProcessChannel>(*buses_[i],
+                                                                endpoint("plant-" + b.name));
+          }
+        }
+        throw std::invalid_argument("no bus '" + b.name + "'");
+      },
+      o);
+  base0_ = standingBasePose(robot, home);
+  base0Inverse_ = base0_.inverse();
+}
+
+SimulatedRobot::~SimulatedRobot() = default;
+
+hal::ChannelFactory SimulatedRobot::masterChannels() {
+  return [this](const hal::bus::BusSpec& b) -> std::unique_ptr<hal::can::CanChannel> {
+    for (std::size_t i = 0; i < can_.buses.size(); ++i) {
+      if (can_.buses[i].name == b.name) {
+        return std::make_unique<hal::can::InProcessChannel>(*buses_[i],
+                                                            endpoint("master-" + b.name));
+      }
+    }
+    throw std::invalid_argument("no bus '" + b.name + "'");
+  };
+}
+
+void SimulatedRobot::step(std::int64_t nowNs) noexcept {
+  // The partner's palms as the contact bodies (the plant works in the robot's base frame).
+  std::uint64_t seq = partnerSeq_;
+  if (partnerPalms_.readLatest(palms_, seq) && seq != partnerSeq_) {
+    partnerSeq_ = seq;
+    for (int side = 0; side < 2; ++side) {
+      const std::string& wrist = side == 0 ? right_ : left_;
+      std::optional<plant::ContactBody> body;
+      // The robot's right hand meets whichever of the partner's palms is nearer; both palms are
+      // bodies for both hands, so the correspondence is decided by where the hands go.
+      std::optional<plant::ContactBody> nearest;
+      double best = 1e9;
+      const Eigen::Vector3d* palm = plant_->palm(wrist);
+      for (int h = 0; h < 2 && palm != nullptr; ++h) {
+        if (!palms_.valid[static_cast<std::size_t>(h)]) continue;
+        const Eigen::Vector3d c =
+            base0Inverse_ * Eigen::Vector3d::Map(palms_.p[static_cast<std::size_t>(h)].data());
+        const double d = (c - *palm).norm();
+        if (d < best) {
+          best = d;
+          nearest = plant::ContactBody{c, radius_, stiffness_};
+        }
+      }
+      try {
+        plant_->setContactBody(wrist, nearest);
+      } catch (...) {
+        // the plant has no robot: no contact bodies (not reached: the constructor gives it one)
+      }
+    }
+  }
+  plant_->poll(static_cast<std::uint64_t>(nowNs));
+  for (int side = 0; side < 2; ++side) {
+    peakDepth_ = std::max(peakDepth_, plant_->contactDepth(side == 0 ? right_ : left_));
+  }
+  if (++steps_ % 5 == 0) {  // 10 ms: the partner looks at the robot's hands
+    RobotPalms r;
+    for (int side = 0; side < 2; ++side) {
+      const Eigen::Vector3d* palm = plant_->palm(side == 0 ? right_ : left_);
+      if (palm == nullptr) continue;
+      Eigen::Vector3d::Map(r.p[static_cast<std::size_t>(side)].data()) = base0_ * *palm;
+    }
+    robotPalms_.publish(r);
+  }
+}
+
+// ---- the partner ----
+
+SimulatedPartner::SimulatedPartner(const mocap::MarkerSet& set, const PrimitiveReferences& refs,
+                                   SimulatedRobot& world, const PartnerOptions& options)
+    : set_(set),
+      refs_(refs),
+      world_(world),
+      options_(options),
+      rng_(options.seed),
+      socket_("127.0.0.1", 0) {
+  actions_.reserve(4096);
+}
+
+SimulatedPartner::~SimulatedPartner() {
+  stop();
+}
+
+void SimulatedPartner::start() {
+  running_ = true;
+  thread_ = std::thread([this] { run(); });
+}
+
+void SimulatedPartner::stop() {
+  running_ = false;
+  if (thread_.joinable()) thread_.join();
+}
+
+void SimulatedPartner::sendFrame(std::int64_t now, const std::vector<Eigen::Vector3d>& pos,
+                                 const std::vector<std::uint8_t>& vis) {
+  hal::MocapFrame f;
+  f.sequence = sequence_++;
+  f.captureTimeNs = static_cast<std::uint64_t>(now);
+  f.count = static_cast<std::uint16_t>(std::min<std::size_t>(pos.size(), hal::kMaxStreamMarkers));
+  for (std::uint16_t i = 0; i < f.count; ++i) {
+    f.markers[i].id = i;
+    f.markers[i].visible = vis[i] != 0;
+    f.markers[i].x = static_cast<float>(pos[i].x());
+    f.markers[i].y = static_cast<float>(pos[i].y());
+    f.markers[i].z = static_cast<float>(pos[i].z());
+  }
+  std::array<std::byte, hal::kMaxMocapDatagram> buffer{};
+  const std::size_t n = hal::encodeMocapFrame(f, buffer);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(options_.port);
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  std::error_code ec;
+  socket_.sendTo(std::span<const std::byte>(buffer.data(), n), to, ec);
+  if (!ec) ++sent_;
+}
+
+void SimulatedPartner::run() {
+  const int markers = static_cast<int>(set_.markers.size());
+  std::vector<Eigen::Vector3d> pos(static_cast<std::size_t>(markers), Eigen::Vector3d::Zero());
+  std::vector<Eigen::Vector3d> local(pos.size(), Eigen::Vector3d::Zero());
+  std::vector<std::uint8_t> vis(pos.size(), 0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto pick = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng_); };
+  // One person for the session (their body); each performance varies speed, amplitude, timing
+  // and marker noise.
+  const mocap::HumanBody body = mocap::randomSubject(Motion::HomePositioning, options_.seed).body;
+  unsigned performance = options_.seed * 1000U;
+
+  enum class Phase { Rest, Reach, Hold, Return };
+  Phase phase = Phase::Rest;
+  mocap::MarkerSequence clip, cleanClip;
+  Pose place = refs_.primitives.front().partnerPlace, from = place, to = place;
+  std::int64_t restStart = 0, restUntil = 0, holdStart = 0;
+  double clipTime = 0.0;  // [s] into the performance (stops while holding)
+  int holdFrame = 0;
+  bool met = false;
+
+  const auto planNext = [&](std::int64_t now) {
+    restStart = now;
+    restUntil = now + static_cast<std::int64_t>(pick(options_.restMin, options_.restMax) * 1e9);
+    const Motion motion = starters()[std::min(
+        starters().size() - 1,
+        static_cast<std::size_t>(unit(rng_) * static_cast<double>(starters().size())))];
+    from = place;
+    to = refs_
+             .primitives[static_cast<std::size_t>(
+                 interaction::motionLabel(interaction::cooperativeAnswer(motion)))]
+             .partnerPlace;
+    const Eigen::Vector3d offset(pick(-options_.placeJitter, options_.placeJitter),
+                                 pick(-options_.placeJitter, options_.placeJitter), 0.0);
+    to.p += offset;
+    mocap::SynthesisOptions o = mocap::randomSubject(motion, ++performance);
+    o.body = body;
+    o.variation.labelSwapProbability = 0.0;
+    o.variation.placement = Pose();
+    clip = mocap::synthesize(o, set_);
+    o.variation.noise = 0.0;
+    o.variation.occlusionRate = 0.0;
+    cleanClip = mocap::synthesize(o, set_);  // the held and rest poses: a body holds still
+    // The hands' farthest reach towards the robot (+x in the clip): where the person holds them.
+    const bool left =
+        motion == Motion::LeftHandHighFive || motion == Motion::LeftHandLowFiveRequest;
+    const bool both = motion == Motion::HighTen || motion == Motion::LowTenRequest;
+    double most = -1e9;
+    for (int f = 0; f < cleanClip.frameCount(); ++f) {
+      for (int k = 0; k < markers; ++k)
+        local[static_cast<std::size_t>(k)] = cleanClip.position(f, k);
+      const double reach =
+          both   ? 0.5 * (palmOf(set_, local, true).x() + palmOf(set_, local, false).x())
+          : left ? palmOf(set_, local, false).x()
+                 : palmOf(set_, local, true).x();
+      if (reach > most) {
+        most = reach;
+        holdFrame = f;
+      }
+    }
+    PartnerAction a;
+    a.motion = motion;
+    a.offset = offset;
+    if (actions_.size() < actions_.capacity()) actions_.push_back(a);
+  };
+
+  const std::int64_t period = 10'000'000;  // 100 Hz
+  std::int64_t next = monotonicNs();
+  planNext(next);
+  std::uint64_t robotSeq = 0;
+  RobotPalms robot;
+  while (running_.load(std::memory_order_relaxed)) {
+    const std::int64_t now = next;
+    world_.robotPalms().readLatest(robot, robotSeq);
+    const mocap::MarkerSequence* source = &cleanClip;
+    int frame = 0;
+    if (phase == Phase::Rest) {
+      // Step to the next place over the first 1.5 s of the rest, hands down.
+      const double s = std::clamp(static_cast<double>(now - restStart) * 1e-9 / 1.5, 0.0, 1.0);
+      place.p = from.p + (s * s * (3.0 - 2.0 * s)) * (to.p - from.p);
+      place.R = to.R;
+      if (now >= restUntil) {
+        phase = Phase::Reach;
+        clipTime = 0.0;
+        met = false;
+        actions_.back().startNs = now;
+      }
+    }
+    if (phase != Phase::Rest) {
+      frame = std::min(static_cast<int>(clipTime * clip.rateHz), clip.frameCount() - 1);
+      source = &clip;
+      if (phase == Phase::Reach && frame >= holdFrame) {
+        phase = Phase::Hold;
+        holdStart = now;
+      }
+      if (phase == Phase::Hold) {
+        frame = holdFrame;
+        source = &cleanClip;
+        for (int k = 0; k < markers; ++k) {
+          pos[static_cast<std::size_t>(k)] = place * cleanClip.position(holdFrame, k);
+        }
+        double closest = 1e9;
+        for (int h = 0; h < 2; ++h) {
+          for (int side = 0; side < 2; ++side) {
+            closest = std::min(
+                closest, (palmOf(set_, pos, h == 0) -
+                          Eigen::Vector3d::Map(robot.p[static_cast<std::size_t>(side)].data()))
+                             .norm());
+          }
+        }
+        if (closest < options_.meetDistance) met = true;
+        // Released once the robot's hand has met it and drawn back, or after the timeout.
+        if ((met && closest > 2.0 * options_.meetDistance) ||
+            static_cast<double>(now - holdStart) * 1e-9 > options_.holdTimeout) {
+          phase = Phase::Return;
+        }
+      } else {
+        clipTime += static_cast<double>(period) * 1e-9;
+      }
+      if (phase == Phase::Return && frame >= clip.frameCount() - 1) {
+        actions_.back().endNs = now;
+        actions_.back().heldForContact = met;
+        phase = Phase::Rest;
+        planNext(now);
+        source = &cleanClip;
+        frame = 0;
+      }
+    }
+    PartnerPalms palms;
+    for (int k = 0; k < markers; ++k) {
+      vis[static_cast<std::size_t>(k)] = source->isVisible(frame, k) ? 1 : 0;
+      pos[static_cast<std::size_t>(k)] = place * source->position(frame, k);
+    }
+    for (int h = 0; h < 2; ++h) {
+      palms.valid[static_cast<std::size_t>(h)] = true;
+      Eigen::Vector3d::Map(palms.p[static_cast<std::size_t>(h)].data()) = palmOf(set_, pos, h == 0);
+    }
+    world_.partnerPalms().publish(palms);
+    sendFrame(now, pos, vis);
+    next += period;
+    const timespec ts{static_cast<time_t>(next / 1'000'000'000),
+                      static_cast<long>(next % 1'000'000'000)};
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+  }
+}
+
+}  // namespace mimetic::firmware::daemon
