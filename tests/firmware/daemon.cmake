@@ -1,3 +1,11 @@
 # The firmware daemon mimeticd (firmware/src/daemon): its configuration (schema mimetic-daemon/1).
 mimetic_add_test(test_fw_daemon unit test_daemon_config.cpp)
 target_link_libraries(test_fw_daemon PRIVATE mimetic::firmware)
+# mimeticd --sim end to end: a 40 s session in real time with the shell read through its pty.
+mimetic_add_test(test_fw_session unit test_daemon_session.cpp)
+target_link_libraries(test_fw_session PRIVATE mimetic::firmware)
+# The 2 ms tick allocates nothing and takes no lock: the --sim stack on a virtual clock, with the
+# allocation guard and the lock counter (support/lock_counter.cpp interposes the pthread, semaphore
+# and futex entry points, so it lives in this binary only, not in the shared test support).
+mimetic_add_test(test_fw_loop unit test_daemon_loop.cpp ../support/lock_counter.cpp)
+target_link_libraries(test_fw_loop PRIVATE mimetic::firmware ${CMAKE_DL_LIBS})

@@ -95,7 +95,9 @@ TEST(ActiveInvolvement, FreshPeopleStartInteractionsAndTheRobotAnswers) {
   }
   std::printf("fresh people starting an interaction, robot's answer right: %d of %d\n", right,
               total);
-  EXPECT_GE(right, total * 2 / 3);
+  // Measured 18 of 21: all but fist hitting, whose request the motion layer reads as the fist
+  // or low-five answer (test_motion_layer's confusion table), so the answer decoded is wrong.
+  EXPECT_GE(right, 17);
 }
 
 }  // namespace

@@ -88,11 +88,15 @@ LoopOptions loopOptionsOf(const DaemonConfig& c) {
   o.monitors.jointLimitMarginRad = c.monitors.jointLimitMarginRad;
   o.monitors.velocityLimitFactor = c.monitors.velocityLimitFactor;
   o.monitors.minUsableMarkers = c.monitors.minUsableMarkers;
+  o.forceLimitN = c.contact.forceLimitN;
   o.homing.speedFraction = c.homing.speedFraction;
   o.homing.minSeconds = c.homing.minSeconds;
   o.contact.dMin = c.contact.dMinM;
   o.contact.dFree = c.contact.dFreeM;
   o.contact.control = contactMarkerControl();
+  // Half the offline session's preload (high_five.hpp): the drives' lag lets the palm overshoot
+  // the goal, and the preload sets the static force (2000 N/m x 5 mm = 10 N on the partner).
+  o.contact.preload = 0.005;
   o.labToRobot.R =
       Eigen::AngleAxisd(c.mocap.labToRobot.yawDeg * M_PI / 180.0, Eigen::Vector3d::UnitZ())
           .toRotationMatrix();
@@ -394,6 +398,19 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
       }
     }
   }
+  if (partner && run.verbose) {
+    for (const PartnerAction& a : partner->actions()) {
+      text << "  partner " << mocap::motionName(a.motion) << " at "
+           << static_cast<double>(a.startNs - start) * 1e-9 << " s:";
+      for (const SymbolicEvent& e : ss.events) {
+        if (e.captureNs < a.startNs - 500'000'000 || (a.endNs > 0 && e.captureNs > a.endNs))
+          continue;
+        text << " [" << static_cast<double>(e.captureNs - a.startNs) * 1e-9 << " k"
+             << static_cast<int>(e.kind) << " p" << e.partnerLabel << " r" << e.robotLabel << "]";
+      }
+      text << "\n";
+    }
+  }
   text << "session: " << run.durationS << " s, final state " << r.finalState << "\n"
        << "interactions started by the partner: " << r.interactions << "\n"
        << "  answered: " << r.decided
@@ -406,6 +423,14 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
        << "  decision latency (partner's onset -> decision), median: " << r.decisionLatencyMedianMs
        << " ms; decision -> loop, max: " << r.handoverLatencyMaxMs << " ms\n"
        << "  symbolic layer CPU per mocap frame: " << r.symbolicCpuPerFrameUs << " us\n"
+       << "  force back-offs (half the limit reached): " << loop.forceBackoffs() << "\n"
+       << (sim ? "  simulated world: deepest palm penetration " +
+                     std::to_string(sim->peakContactDepth()) + " m (" +
+                     std::to_string(sim->peakContactDepth() * 2000.0) + " N at 2000 N/m) at " +
+                     std::to_string(static_cast<double>(sim->peakContactDepthNs() - start) * 1e-9) +
+                     " s; largest partner palm step " + std::to_string(sim->largestPalmJump()) +
+                     " m\n"
+               : std::string())
        << "loop: " << r.ticks << " ticks, overruns " << r.overruns << ", stale damping ticks "
        << r.staleDampingTicks << "\n"
        << "  wake-up latency: " << r.loopLatency << "\n"

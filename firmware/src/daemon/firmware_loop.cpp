@@ -300,6 +300,7 @@ void FirmwareLoop::partnerHands(ContactInputs& in) noexcept {
 }
 
 void FirmwareLoop::startPrimitive(const Decision& d, std::int64_t now) noexcept {
+  const bool revision = playing_ >= 0 && !performed_.empty();
   playing_ = d.robotLabel;
   playStartNs_ = now;
   settling_ = false;
@@ -307,7 +308,12 @@ void FirmwareLoop::startPrimitive(const Decision& d, std::int64_t now) noexcept 
   forwardKinematics(parts_.robot, kin_, contact_.equilibrium().base, contact_.commanded());
   computeMarkerPositions(parts_.robot, kin_);
   startMarkers_ = kin_.markerPosition;
-  if (performed_.size() < performed_.capacity()) {
+  if (revision) {
+    PerformedPrimitive& p = performed_.back();  // the same interaction, a corrected answer
+    p.robotLabel = d.robotLabel;
+    p.interaction = d.interaction;
+    ++p.revisions;
+  } else if (performed_.size() < performed_.capacity()) {
     PerformedPrimitive p;
     p.robotLabel = d.robotLabel;
     p.interaction = d.interaction;
@@ -323,11 +329,17 @@ void FirmwareLoop::interaction(std::int64_t now) noexcept {
   const Decision* latest = parts_.decisions.latest(decisionSeq_);
   if (latest != nullptr) decision_ = *latest;
   const int home = 0;  // Home Positioning's label (interactionMotions() order)
-  if (decision_.kind == Decision::Kind::Act && decision_.decisionId != lastDecisionId_ &&
-      playing_ < 0 && decision_.robotLabel > home &&
-      decision_.robotLabel < static_cast<int>(parts_.references.primitives.size())) {
+  const bool fresh = decision_.kind == Decision::Kind::Act &&
+                     decision_.decisionId != lastDecisionId_ && decision_.robotLabel > home &&
+                     decision_.robotLabel < static_cast<int>(parts_.references.primitives.size());
+  // A revised decision early in a primitive (the recognizer read the partner's onset wrongly
+  // and corrected itself) switches to the new primitive, blending from where the robot is.
+  const bool early = playing_ >= 0 && seconds(now - playStartNs_) < options_.revisionSeconds;
+  if (fresh && (playing_ < 0 || (early && decision_.robotLabel != playing_))) {
     lastDecisionId_ = decision_.decisionId;
     startPrimitive(decision_, now);
+  } else if (fresh) {
+    lastDecisionId_ = decision_.decisionId;  // too late to change course: finish this one
   }
   ContactInputs& in = contactIn_;
   in.reshape = true;
@@ -336,8 +348,14 @@ void FirmwareLoop::interaction(std::int64_t now) noexcept {
     WristWrench& w = in.measured[static_cast<std::size_t>(side)];
     if (s < 0) continue;
     const hal::ft::Wrench& f = parts_.io.wrench(static_cast<std::size_t>(s));
-    w.force = Eigen::Vector3d(f[0], f[1], f[2]);
-    w.torque = Eigen::Vector3d(f[3], f[4], f[5]);
+    // First-order low-pass (options_.ftCutoffHz): the contact loop through the drives' position
+    // loops and the sensor's cycle of delay rings at contact otherwise (a bouncing palm).
+    const double a =
+        options_.ftCutoffHz > 0.0
+            ? options_.periodS / (options_.periodS + 1.0 / (2.0 * M_PI * options_.ftCutoffHz))
+            : 1.0;
+    w.force += a * (Eigen::Vector3d(f[0], f[1], f[2]) - w.force);
+    w.torque += a * (Eigen::Vector3d(f[3], f[4], f[5]) - w.torque);
   }
   if (playing_ >= 0) {
     const PrimitiveReference& ref =
@@ -351,8 +369,17 @@ void FirmwareLoop::interaction(std::int64_t now) noexcept {
     }
     partnerHands(in);
     for (int side = 0; side < 2; ++side) {
-      in.expectedDistance[static_cast<std::size_t>(side)] =
-          ref.expectedDistance(static_cast<Side>(side), t);
+      const auto k = static_cast<std::size_t>(side);
+      const double force =
+          contact_.externalTorque().externalWrench(static_cast<Side>(side)).head<3>().norm();
+      if (!backingOff_[k] && force > 0.5 * options_.forceLimitN) {
+        backingOff_[k] = true;
+        ++backoffs_;
+      } else if (backingOff_[k] && force < 0.25 * options_.forceLimitN) {
+        backingOff_[k] = false;
+      }
+      in.expectedDistance[k] =
+          backingOff_[k] ? 1e9 : ref.expectedDistance(static_cast<Side>(side), t);
     }
     contact_.step(targets_, visible_, in, options_.periodS);
     qTarget_ = contact_.commanded();
@@ -361,7 +388,10 @@ void FirmwareLoop::interaction(std::int64_t now) noexcept {
                           contact_.externalTorque().externalWrench(Side::Left).head<3>().norm());
     // What the session reports: contact felt by the wrists, how close the palms came.
     PerformedPrimitive& p = performed_.back();
-    if (lastForce_ > options_.contactForceN) p.contact = true;
+    // Contact: the wrists feel the partner while a hand spring pulls the hand to its palm
+    // (the hands' own dynamics alone stay under the threshold).
+    const double delta = std::max(contact_.delta(Side::Right), contact_.delta(Side::Left));
+    if (lastForce_ > options_.contactForceN && delta > 0.5) p.contact = true;
     p.peakForceN = std::max(p.peakForceN, lastForce_);
     forwardKinematics(parts_.robot, kin_, base0_, qMeasured_);
     for (int side = 0; side < 2; ++side) {

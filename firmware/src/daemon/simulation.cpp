@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <ctime>
 
 #include "mimetic/control/balancer.hpp"
@@ -124,17 +126,31 @@ void SimulatedRobot::step(std::int64_t nowNs) noexcept {
           best = d;
           nearest = plant::ContactBody{c, radius_, stiffness_};
         }
+        const auto k = static_cast<std::size_t>(2 * side + h);
+        if (seenCenter_[k]) largestJump_ = std::max(largestJump_, (c - previousCenter_[k]).norm());
+        previousCenter_[k] = c;
+        seenCenter_[k] = true;
       }
-      try {
-        plant_->setContactBody(wrist, nearest);
-      } catch (...) {
-        // the plant has no robot: no contact bodies (not reached: the constructor gives it one)
-      }
+      // Throws only for an unknown wrist, a plant without a robot or a bad sphere: none can
+      // happen here (the names are the configuration's, the robot and sphere are fixed).
+      plant_->setContactBody(wrist, nearest);
     }
   }
   plant_->poll(static_cast<std::uint64_t>(nowNs));
   for (int side = 0; side < 2; ++side) {
-    peakDepth_ = std::max(peakDepth_, plant_->contactDepth(side == 0 ? right_ : left_));
+    const double depth = plant_->contactDepth(side == 0 ? right_ : left_);
+    if (depth > peakDepth_) {
+      peakDepth_ = depth;
+      peakDepthNs_ = nowNs;
+      if (std::getenv("MIMETIC_DEBUG_CONTACT") != nullptr && depth > 0.02) {
+        const Eigen::Vector3d* palm = plant_->palm(side == 0 ? right_ : left_);
+        std::fprintf(
+            stderr,
+            "depth %.4f at %lld palm %.3f %.3f %.3f partner r %.3f %.3f %.3f l %.3f %.3f %.3f\n",
+            depth, static_cast<long long>(nowNs), palm->x(), palm->y(), palm->z(), palms_.p[0][0],
+            palms_.p[0][1], palms_.p[0][2], palms_.p[1][0], palms_.p[1][1], palms_.p[1][2]);
+      }
+    }
   }
   if (++steps_ % 5 == 0) {  // 10 ms: the partner looks at the robot's hands
     RobotPalms r;
@@ -289,9 +305,25 @@ void SimulatedPartner::run() {
     if (phase != Phase::Rest) {
       frame = std::min(static_cast<int>(clipTime * clip.rateHz), clip.frameCount() - 1);
       source = &clip;
-      if (phase == Phase::Reach && frame >= holdFrame) {
-        phase = Phase::Hold;
-        holdStart = now;
+      if (phase == Phase::Reach) {
+        // Like a person meeting a hand, it stops reaching where the robot's palm already is.
+        for (int k = 0; k < markers; ++k) {
+          pos[static_cast<std::size_t>(k)] = place * clip.position(frame, k);
+        }
+        double closest = 1e9;
+        for (int h = 0; h < 2; ++h) {
+          for (int side = 0; side < 2; ++side) {
+            closest = std::min(
+                closest, (palmOf(set_, pos, h == 0) -
+                          Eigen::Vector3d::Map(robot.p[static_cast<std::size_t>(side)].data()))
+                             .norm());
+          }
+        }
+        if (frame >= holdFrame || closest < options_.meetDistance + 0.03) {
+          phase = Phase::Hold;
+          holdStart = now;
+          holdFrame = frame;
+        }
       }
       if (phase == Phase::Hold) {
         frame = holdFrame;
@@ -315,7 +347,22 @@ void SimulatedPartner::run() {
           phase = Phase::Return;
         }
       } else {
-        clipTime += static_cast<double>(period) * 1e-9;
+        // Near the robot's palm a person slows down (hands meet, they do not collide): the
+        // performance runs at down to 15 % of its speed within 5-15 cm of the robot's palm.
+        for (int k = 0; k < markers; ++k) {
+          pos[static_cast<std::size_t>(k)] = place * clip.position(frame, k);
+        }
+        double closest = 1e9;
+        for (int h = 0; h < 2; ++h) {
+          for (int side = 0; side < 2; ++side) {
+            closest = std::min(
+                closest, (palmOf(set_, pos, h == 0) -
+                          Eigen::Vector3d::Map(robot.p[static_cast<std::size_t>(side)].data()))
+                             .norm());
+          }
+        }
+        const double pace = std::clamp((closest - 0.05) / 0.10, 0.15, 1.0);
+        clipTime += pace * static_cast<double>(period) * 1e-9;
       }
       if (phase == Phase::Return && frame >= clip.frameCount() - 1) {
         actions_.back().endNs = now;

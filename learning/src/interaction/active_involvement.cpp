@@ -64,6 +64,26 @@ MarkerSequence onTimeline(const MarkerSequence& clip, const Pose& pose, int star
   return out;
 }
 
+// The partner's reaction is one motion primitive: its most frequent label other than Home.
+// Other action labels in the episode are the recognizer's transients (the onset of a motion
+// reads as another primitive for a few frames, the first frames of a stream before the windows
+// fill): marked missing, so the interaction HMM learns the interaction, not the recognizer's
+// slips. Home frames stay (they time the reaction).
+void dropTransients(std::vector<int>& partner, int home) {
+  std::vector<int> counts;
+  for (int l : partner) {
+    if (l < 0 || l == home) continue;
+    if (l >= static_cast<int>(counts.size())) counts.resize(static_cast<std::size_t>(l) + 1, 0);
+    ++counts[static_cast<std::size_t>(l)];
+  }
+  if (counts.empty()) return;
+  const auto reaction =
+      static_cast<int>(std::max_element(counts.begin(), counts.end()) - counts.begin());
+  for (int& l : partner) {
+    if (l >= 0 && l != home && l != reaction) l = hmm::DiscreteSequence::kMissing;
+  }
+}
+
 }  // namespace
 
 Correspondence simulatedMeeting(Motion m) noexcept {
@@ -210,6 +230,7 @@ ActiveInvolvementData learnByActiveInvolvement(const MotionPrimitiveLibrary& lib
             data.partnerFramesRight += seen == (partnerActs ? motionLabel(partner) : home);
           }
         }
+        if (options.dropTransientLabels) dropTransients(e.partner, home);
         data.episodes.back().push_back(std::move(e));
       }
     }

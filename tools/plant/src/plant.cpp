@@ -261,29 +261,32 @@ void Plant::runTimers(std::uint64_t nowNs) noexcept {
 // lookup
 
 std::size_t Plant::busIndex(const std::string& name) const {
-  std::vector<std::string> valid;
+  // The valid names are listed only for the error: a successful lookup allocates nothing.
   for (std::size_t i = 0; i < buses_.size(); ++i) {
     if (buses_[i]->spec.name == name) return i;
-    valid.push_back(buses_[i]->spec.name);
   }
+  std::vector<std::string> valid;
+  for (const auto& e : buses_) valid.push_back(e->spec.name);
   throw std::invalid_argument(unknownNameMessage("bus", name, valid));
 }
 
 std::size_t Plant::driveIndex(const std::string& joint) const {
-  std::vector<std::string> valid;
+  // The valid names are listed only for the error: a successful lookup allocates nothing.
   for (std::size_t i = 0; i < drives_.size(); ++i) {
     if (drives_[i]->joint == joint) return i;
-    valid.push_back(drives_[i]->joint);
   }
+  std::vector<std::string> valid;
+  for (const auto& e : drives_) valid.push_back(e->joint);
   throw std::invalid_argument(unknownNameMessage("joint", joint, valid));
 }
 
 std::size_t Plant::sensorIndex(const std::string& wrist) const {
-  std::vector<std::string> valid;
+  // The valid names are listed only for the error: a successful lookup allocates nothing.
   for (std::size_t i = 0; i < sensors_.size(); ++i) {
     if (sensors_[i]->wrist == wrist) return i;
-    valid.push_back(sensors_[i]->wrist);
   }
+  std::vector<std::string> valid;
+  for (const auto& e : sensors_) valid.push_back(e->wrist);
   throw std::invalid_argument(unknownNameMessage("wrist", wrist, valid));
 }
 

@@ -10,7 +10,7 @@
 // operator's requests from the shell, all through lock-free buffers (messages.hpp).
 //
 // tick() is real-time safe: noexcept, no allocation, no lock, no I/O but the CAN and UDP
-// sockets (test_fw_daemon proves it with the allocation guard). Construction allocates.
+// sockets (test_fw_loop proves it with the allocation and lock guards). Construction allocates.
 // Balancing of the legs (control/balancer.hpp) is not run here yet: the legs hold home.
 
 #include <Eigen/Core>
@@ -59,11 +59,19 @@ struct LoopOptions {
   supervisor::MonitorConfig monitors;
   HomingOptions homing;
   ContactMotionParams contact;
-  Pose labToRobot;             ///< mocap lab frame -> robot world
-  double stopSeconds = 0.5;    ///< the controlled stop before Fault
-  double contactForceN = 2.0;  ///< |F| beyond this on a wrist counts as contact [N]
+  Pose labToRobot;           ///< mocap lab frame -> robot world
+  double stopSeconds = 0.5;  ///< the controlled stop before Fault
+  /// |F| beyond this on a wrist with its hand spring engaged counts as contact [N].
+  double contactForceN = 4.0;
+  /// The contact force limit (mimeticd.yaml contact.force_limit_n) [N]. Beyond the paper: a hand
+  /// whose external force passes half of it releases its hand spring (delta 0, the approach
+  /// guard then backs it off the partner's palm) until the force is under a quarter of it.
+  double forceLimitN = 50.0;
+  double ftCutoffHz = 10.0;    ///< low-pass of the wrist wrenches fed to the impedance; 0: none
   double settleSeconds = 1.0;  ///< back to home after a primitive
   double engageSeconds = 0.5;  ///< blend from the current posture into a primitive's targets
+  /// A revised decision within this long of a primitive's start replaces it [s].
+  double revisionSeconds = 1.0;
 };
 
 /// What the loop reads and writes, all owned by the daemon and outliving the loop.
@@ -101,6 +109,7 @@ struct PerformedPrimitive {
   bool contact = false;             ///< a wrist felt more than contactForceN
   double peakForceN = 0.0;
   double closestPalmM = 1e9;  ///< robot palm (measured joints) to the partner's palm
+  int revisions = 0;          ///< corrected decisions that replaced the primitive
 };
 
 class FirmwareLoop final : public rt::TickHandler {
@@ -128,6 +137,8 @@ class FirmwareLoop final : public rt::TickHandler {
   const std::vector<PerformedPrimitive>& performed() const noexcept { return performed_; }
   std::uint64_t staleDampingTicks() const noexcept { return staleDampingTicks_; }
   std::uint64_t dampingUpdates() const noexcept { return dampingUpdates_; }
+  /// Times a hand released its spring because the contact force passed half the limit.
+  std::uint64_t forceBackoffs() const noexcept { return backoffs_; }
 
  private:
   void readInputs(std::int64_t now) noexcept;
@@ -205,6 +216,8 @@ class FirmwareLoop final : public rt::TickHandler {
   Telemetry telemetry_;
   std::uint64_t overruns_ = 0;
   double lastForce_ = 0.0;
+  std::array<bool, 2> backingOff_{false, false};
+  std::uint64_t backoffs_ = 0;
 };
 
 }  // namespace mimetic::firmware::daemon

@@ -3,7 +3,10 @@
 //
 // SimulatedRobot: the robot's CAN devices (tools/plant: CiA 402 drives, ATI F/T sensors) on
 // in-process buses, stepped inside the loop's tick after the firmware's sends (WorldStep), with
-// the partner's palms as the contact bodies the wrist sensors feel.
+// the partner's palms as the contact bodies the wrist sensors feel. The in-process buses take a
+// mutex per frame (never contended: both ends run on the loop thread); that is the simulator's
+// transport, on the robot the HAL's SocketCAN path takes no lock. test_fw_loop measures the
+// firmware's share of the tick apart from the simulator's.
 //
 // SimulatedPartner (its own thread, real time): a synthetic person (learning/mocap) facing the
 // robot who starts interactions in random order -- the high ten, the high fives, and the
@@ -54,6 +57,9 @@ class SimulatedRobot final : public WorldStep {
   rt::LatestValue<PartnerPalms>& partnerPalms() noexcept { return partnerPalms_; }
   rt::LatestValue<RobotPalms>& robotPalms() noexcept { return robotPalms_; }
   double peakContactDepth() const noexcept { return peakDepth_; }
+  std::int64_t peakContactDepthNs() const noexcept { return peakDepthNs_; }
+  /// The largest move of a partner palm between two of its frames [m] (a teleport check).
+  double largestPalmJump() const noexcept { return largestJump_; }
 
  private:
   const RobotModel& robot_;
@@ -68,6 +74,10 @@ class SimulatedRobot final : public WorldStep {
   const std::string right_ = "right", left_ = "left";
   double stiffness_ = 2000.0, radius_ = 0.04;
   double peakDepth_ = 0.0;
+  std::int64_t peakDepthNs_ = 0;
+  double largestJump_ = 0.0;
+  std::array<bool, 4> seenCenter_{};
+  std::array<Eigen::Vector3d, 4> previousCenter_{};
   std::uint64_t steps_ = 0;
 };
 

@@ -32,6 +32,9 @@ struct ActiveInvolvementOptions {
   double minReactionSeconds = 0.3;
   /// Hands closer than this at their closest count as meeting (hand_correspondence.hpp) [m].
   double contactRange = 0.25;
+  /// Mark the partner's labels other than Home and its reaction's (the most frequent action
+  /// label of the episode) missing: the recognizer's transients at a motion's onset.
+  bool dropTransientLabels = true;
 };
 
 /// Two people (or the robot and a person) facing each other at 100 Hz in one world frame.
