@@ -2,6 +2,8 @@
 
 namespace mimetic::firmware {
 
-const char* version() noexcept { return MIMETIC_VERSION; }
+const char* version() noexcept {
+  return MIMETIC_VERSION;
+}
 
 }  // namespace mimetic::firmware

@@ -2,10 +2,12 @@
 // (each message names the file and the key), plus the atomic save keeping a good file when a
 // save fails.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <bit>
+#include <csignal>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -243,13 +245,22 @@ TEST(ModelFile, AFailedSaveLeavesTheExistingFileIntact) {
   bad.hmm.variances(0, 0) = -1.0;  // refused before anything is written
   EXPECT_THROW(saveMotionPrimitive(bad, path), std::invalid_argument);
   EXPECT_EQ(readAll(path), before);
-  // An I/O failure mid-save: the temp file cannot be created (a folder is in its place).
-  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-  std::filesystem::create_directory(tmp);
+  // An I/O failure mid-save: a file-size limit makes write() fail with EFBIG (works as root,
+  // unlike a read-only folder; SIGXFSZ ignored so the process survives).
   MotionPrimitive other = trainedPrimitive(Covariance::Diagonal);
   other.training.frames = 999;
+  rlimit limit{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &limit), 0);
+  const rlimit original = limit;
+  const auto previous = std::signal(SIGXFSZ, SIG_IGN);
+  limit.rlim_cur = 16;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limit), 0);
   EXPECT_THROW(saveMotionPrimitive(other, path), std::runtime_error);
-  std::filesystem::remove(tmp);
+  ::setrlimit(RLIMIT_FSIZE, &original);
+  std::signal(SIGXFSZ, previous);
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::filesystem::path(path).parent_path()))
+    EXPECT_EQ(e.path().filename().string().find(".mimetic-tmp."), std::string::npos) << e.path();
   EXPECT_EQ(readAll(path), before);
   EXPECT_EQ(loadMotionPrimitive(path).training.frames, 120);
 }

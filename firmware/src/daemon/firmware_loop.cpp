@@ -269,10 +269,13 @@ void FirmwareLoop::partnerHands(ContactInputs& in) noexcept {
   const double dt = havePrevious_ ? seconds(static_cast<std::int64_t>(frame_.captureTimeNs) -
                                             static_cast<std::int64_t>(previousFrame_.captureTimeNs))
                                   : 0.0;
+  // The marker index of hand `hand`'s k-th marker (0, 1: wrist a, b; 2: hand).
+  const auto handMarker = [&](int hand, int k) {
+    const int slot = 3 * hand + k;
+    return static_cast<std::size_t>(handMarkers_[static_cast<std::size_t>(slot)]);
+  };
   const auto palmOf = [&](const std::array<Eigen::Vector3d, kMaxMarkers>& pos, int hand) {
-    const auto id = [&](int k) {
-      return static_cast<std::size_t>(handMarkers_[static_cast<std::size_t>(3 * hand + k)]);
-    };
+    const auto id = [&](int k) { return handMarker(hand, k); };
     const Eigen::Vector3d wrist = 0.5 * (pos[id(0)] + pos[id(1)]);
     return Eigen::Vector3d(wrist + 0.6 * (pos[id(2)] - wrist));
   };
@@ -281,8 +284,7 @@ void FirmwareLoop::partnerHands(ContactInputs& in) noexcept {
     if (hand < 0) continue;
     bool usable = true, before = havePrevious_ && dt > 0.0;
     for (int k = 0; k < 3; ++k) {
-      const auto id =
-          static_cast<std::size_t>(handMarkers_[static_cast<std::size_t>(3 * hand + k)]);
+      const std::size_t id = handMarker(hand, k);
       usable = usable && exclusion_.isUsable(id);
       before = before && previousVisible_[id];
     }
@@ -291,10 +293,8 @@ void FirmwareLoop::partnerHands(ContactInputs& in) noexcept {
     p.palm = palmOf(markerPos_, hand);
     p.velocity = before ? Eigen::Vector3d((p.palm - palmOf(previousPos_, hand)) / dt)
                         : Eigen::Vector3d::Zero();
-    p.wristA =
-        markerPos_[static_cast<std::size_t>(handMarkers_[static_cast<std::size_t>(3 * hand)])];
-    p.wristB =
-        markerPos_[static_cast<std::size_t>(handMarkers_[static_cast<std::size_t>(3 * hand + 1)])];
+    p.wristA = markerPos_[handMarker(hand, 0)];
+    p.wristB = markerPos_[handMarker(hand, 1)];
     p.valid = true;
   }
 }

@@ -28,27 +28,29 @@ std::string defaultConfig() {
 
 int main(int argc, char** argv) {
   using namespace mimetic::firmware;
-  CLI::App app{"mimeticd: mimetic communication firmware (2 ms loop, supervisor, shell)"};
-  bool showVersion = false, checkOnly = false;
-  std::string configPath = defaultConfig();
-  daemon::RunOptions run;
-  app.add_flag("--version", showVersion, "print the firmware version and exit");
-  app.add_option("--config", configPath, "daemon configuration (schema mimetic-daemon/1)");
-  app.add_flag("--check-config", checkOnly, "validate the configuration, print it and exit");
-  app.add_flag("--sim", run.sim, "drive the built-in simulated robot with a simulated partner");
-  app.add_option("--duration", run.durationS, "session length [s]; 0 runs until SIGINT/SIGTERM")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--seed", run.seed, "the simulated partner's seed");
-  app.add_option("--out", run.outDir, "write summary.txt, interactions.csv and plots here");
-  app.add_flag("-v,--verbose", run.verbose, "log the drives' boot");
-  CLI11_PARSE(app, argc, argv);
-  if (showVersion) {
-    std::printf("mimeticd %s\n", version());
-    return 0;
-  }
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
+  // One catch for the whole of main (the option setup and the default-config lookup can throw
+  // too): every failure is reported as a message and exit code 2, never std::terminate.
   try {
+    CLI::App app{"mimeticd: mimetic communication firmware (2 ms loop, supervisor, shell)"};
+    bool showVersion = false, checkOnly = false;
+    std::string configPath = defaultConfig();
+    daemon::RunOptions run;
+    app.add_flag("--version", showVersion, "print the firmware version and exit");
+    app.add_option("--config", configPath, "daemon configuration (schema mimetic-daemon/1)");
+    app.add_flag("--check-config", checkOnly, "validate the configuration, print it and exit");
+    app.add_flag("--sim", run.sim, "drive the built-in simulated robot with a simulated partner");
+    app.add_option("--duration", run.durationS, "session length [s]; 0 runs until SIGINT/SIGTERM")
+        ->check(CLI::NonNegativeNumber);
+    app.add_option("--seed", run.seed, "the simulated partner's seed");
+    app.add_option("--out", run.outDir, "write summary.txt, interactions.csv and plots here");
+    app.add_flag("-v,--verbose", run.verbose, "log the drives' boot");
+    CLI11_PARSE(app, argc, argv);
+    if (showVersion) {
+      std::printf("mimeticd %s\n", version());
+      return 0;
+    }
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
     const daemon::DaemonConfig config = daemon::loadDaemonConfig(configPath);
     if (checkOnly) {
       std::printf("%s", daemon::describe(config).c_str());

@@ -126,7 +126,8 @@ void SimulatedRobot::step(std::int64_t nowNs) noexcept {
           best = d;
           nearest = plant::ContactBody{c, radius_, stiffness_};
         }
-        const auto k = static_cast<std::size_t>(2 * side + h);
+        const int slot = 2 * side + h;
+        const auto k = static_cast<std::size_t>(slot);
         if (seenCenter_[k]) largestJump_ = std::max(largestJump_, (c - previousCenter_[k]).norm());
         previousCenter_[k] = c;
         seenCenter_[k] = true;

@@ -1,8 +1,8 @@
 # Real-time plumbing of the 2 ms loop (firmware/src/rt): lock-free buffers, latency statistics,
-# the periodic thread and its setup, the black-box recorder and crash-safe file writes.
+# the periodic thread and its setup, the black-box recorder (crash-safe file writes
+# are mimetic::learning's io/atomic_file).
 find_package(Threads REQUIRED)
 target_sources(mimetic_firmware PRIVATE
-  src/rt/atomic_file.cpp
   src/rt/black_box.cpp
   src/rt/latency_histogram.cpp
   src/rt/periodic_thread.cpp
