@@ -182,6 +182,11 @@ add_test(NAME cli.imitate_synthetic
           -o ${CMAKE_BINARY_DIR}/cli_imitate --dropout 0.1)
 set_tests_properties(cli.imitate_synthetic PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "state finite: yes")
+# The experiment of sec. 6.4 in virtual time: one simulated minute of the firmware with the partner.
+add_test(NAME cli.experiment_interaction
+  COMMAND mimetic experiment interaction --minutes 1 --seed 2 -o ${CMAKE_BINARY_DIR}/cli_interaction)
+set_tests_properties(cli.experiment_interaction PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "with the cooperative answer \\(interaction recognized\\): [1-9]")
 add_test(NAME cli.imitate_bad_robot
   COMMAND mimetic imitate synthetic:squat --robot ${CMAKE_SOURCE_DIR}/config/robots/README.md -o ${CMAKE_BINARY_DIR}/cli_bad)
 set_tests_properties(cli.imitate_bad_robot PROPERTIES LABELS unit WILL_FAIL TRUE)

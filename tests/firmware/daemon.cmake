@@ -1,7 +1,7 @@
 # The firmware daemon mimeticd (firmware/src/daemon): its configuration (schema mimetic-daemon/1).
 mimetic_add_test(test_fw_daemon unit test_daemon_config.cpp)
 target_link_libraries(test_fw_daemon PRIVATE mimetic::firmware)
-# mimeticd --sim end to end: a 40 s session in real time with the shell read through its pty.
+# mimeticd --sim end to end: a 30 s session in real time with the shell read through its pty.
 mimetic_add_test(test_fw_session unit test_daemon_session.cpp)
 target_link_libraries(test_fw_session PRIVATE mimetic::firmware)
 # The 2 ms tick allocates nothing and takes no lock: the --sim stack on a virtual clock, with the

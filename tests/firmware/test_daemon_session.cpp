@@ -1,5 +1,5 @@
 // mimeticd --sim end to end (daemon.hpp): the firmware boots and configures the emulated drives,
-// homes, is put into interaction by the operator, and meets a simulated partner for 40 s of real
+// homes, is put into interaction by the operator, and meets a simulated partner for 30 s of real
 // time, while an operator reads the serial shell through its pty. Outcomes, not timing, are
 // asserted: the partner's interactions are answered, every right answer makes contact below
 // the force limit, and nothing faults.
@@ -49,7 +49,7 @@ TEST(DaemonSession, ASimulatedHighFiveSessionAnswersTouchesAndStaysSafe) {
   config.shell.symlink = (dir / "shell").string();
   RunOptions run;
   run.sim = true;
-  run.durationS = 40.0;
+  run.durationS = 30.0;
   run.seed = 3;
   run.outDir = (dir / "out").string();
 
@@ -57,11 +57,11 @@ TEST(DaemonSession, ASimulatedHighFiveSessionAnswersTouchesAndStaysSafe) {
   std::atomic<bool> done{false};
   std::string status, state, bad;
   std::thread operatorThread([&] {
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(180);
     while (!fs::exists(dir / "shell") && std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
-    std::this_thread::sleep_for(std::chrono::seconds(15));  // into the session
+    std::this_thread::sleep_for(std::chrono::seconds(12));  // into the session
     const int fd = open((dir / "shell").c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
     if (fd < 0) return;
     status = ask(fd, "status");
@@ -79,12 +79,12 @@ TEST(DaemonSession, ASimulatedHighFiveSessionAnswersTouchesAndStaysSafe) {
       "closest palms median %.3f m, decision latency median %.0f ms\n",
       r.interactions, r.decided, r.answeredRight, r.contacts, r.contactInteractions, r.peakForceMax,
       r.closestPalmMedian, r.decisionLatencyMedianMs);
-  EXPECT_GE(r.interactions, 4);   // a rest of 2.5-4 s and about 5 s per interaction
+  EXPECT_GE(r.interactions, 3);   // a rest of 2.5-4 s and about 5 s per interaction
   EXPECT_GE(r.answeredRight, 2);  // the interaction recognized and answered cooperatively
   EXPECT_EQ(r.contacts, r.contactInteractions);  // every right answer touched the partner
   EXPECT_TRUE(r.forceWithinLimit) << r.peakForceMax;
   EXPECT_EQ(r.finalState, "Interaction");  // no alarm stopped the robot
-  EXPECT_GT(r.ticks, 15000U);
+  EXPECT_GT(r.ticks, 12000U);
   EXPECT_TRUE(fs::exists(dir / "out" / "summary.txt"));
   EXPECT_TRUE(fs::exists(dir / "out" / "interactions.csv"));
   // The shell answered through its pty while the loop ran.

@@ -8,7 +8,7 @@ add_executable(mimetic
   generate_command.cpp
   experiment_command.cpp
   clip_features.cpp
-  plot.cpp
 )
-target_link_libraries(mimetic PRIVATE mimetic::model_loader mimetic::control mimetic::learning mimetic::hal CLI11::CLI11
+target_link_libraries(mimetic PRIVATE mimetic::firmware mimetic::model_loader mimetic::control mimetic::learning mimetic::hal CLI11::CLI11
   mimetic_warnings)
+target_compile_definitions(mimetic PRIVATE MIMETIC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

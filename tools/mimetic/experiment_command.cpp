@@ -12,7 +12,10 @@
 
 #include "atomic_file.hpp"
 #include "experiment_command.hpp"
+
 #include "mimetic/control/impedance.hpp"
+#include "mimetic/firmware/daemon/daemon_config.hpp"
+#include "mimetic/firmware/daemon/virtual_session.hpp"
 #include "mimetic/learning/contact/high_five.hpp"
 #include "mimetic/loader/robot_loader.hpp"
 #include "plot.hpp"
@@ -180,6 +183,34 @@ void addExperimentCommand(CLI::App& app) {
   cmd->add_option("--speed", args->speed, "partner timing factor")->check(CLI::Range(0.5, 2.0));
   cmd->add_flag("--no-reshape", args->noReshape, "plain marker following (Fig. 20)");
   cmd->callback([args] { run(*args); });
+
+  // The experiment of sec. 6.4: the firmware meets a simulated partner for 17 minutes.
+  struct InteractionArgs {
+    std::string config = MIMETIC_SOURCE_DIR "/config/mimeticd.yaml";
+    firmware::daemon::VirtualSessionOptions options;
+  };
+  auto ia = std::make_shared<InteractionArgs>();
+  ia->options.outDir = "out/interaction";
+  CLI::App* inter = exp->add_subcommand(
+      "interaction",
+      "Mimetic communication with a simulated partner, the firmware in virtual time (sec. 6.4: "
+      "134 interactions in 17 minutes)");
+  inter->add_option("--config", ia->config, "mimeticd configuration")->capture_default_str();
+  inter->add_option("--minutes", ia->options.minutes, "simulated minutes")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  inter->add_option("--seed", ia->options.seed, "the partner's seed")->capture_default_str();
+  inter->add_flag("--shortcuts", ia->options.shortcuts,
+                  "chain interactions without returning home (short-cut connections)");
+  inter->add_option("-o,--output", ia->options.outDir, "output folder")->capture_default_str();
+  inter->add_flag("-v,--verbose", ia->options.verbose,
+                  "the symbolic layer's decisions per interaction");
+  inter->callback([ia] {
+    const firmware::daemon::DaemonConfig config = firmware::daemon::loadDaemonConfig(ia->config);
+    const firmware::daemon::SessionReport r =
+        firmware::daemon::runVirtualSession(config, ia->options);
+    if (r.interactions == 0) throw std::runtime_error("the partner completed no interaction");
+  });
 }
 
 }  // namespace mimetic::cli

@@ -15,7 +15,8 @@ __attribute__((format(printf, 2, 3))) void line(std::string& out, const char* fm
   char buf[256];
   va_list args;
   va_start(args, fmt);
-  std::vsnprintf(buf, sizeof buf, fmt, args);
+  // va_start above initialises args; the analyzer loses track of it through the variadic call.
+  std::vsnprintf(buf, sizeof buf, fmt, args);  // NOLINT(clang-analyzer-valist.Uninitialized)
   va_end(args);
   out += buf;
   out += '\n';

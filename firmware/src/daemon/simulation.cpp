@@ -35,6 +35,9 @@ hal::can::InProcessEndpointConfig endpoint(const std::string& name) {
   return c;
 }
 
+// A chained interaction picks up its performance this far in (the hands leave home).
+constexpr double kShortcutEntrySeconds = 0.3;
+
 // The interactions a person starts (the robot answers): the symmetric ones and the requests.
 const std::vector<Motion>& starters() {
   static const std::vector<Motion> m{
@@ -235,10 +238,14 @@ void SimulatedPartner::run() {
   double clipTime = 0.0;  // [s] into the performance (stops while holding)
   int holdFrame = 0;
   bool met = false;
+  std::vector<Eigen::Vector3d> blendFrom(pos.size(), Eigen::Vector3d::Zero());
+  std::int64_t blendStart = -1;
 
   const auto planNext = [&](std::int64_t now) {
     restStart = now;
-    restUntil = now + static_cast<std::int64_t>(pick(options_.restMin, options_.restMax) * 1e9);
+    restUntil =
+        now + static_cast<std::int64_t>(
+                  (options_.shortcuts ? 0.0 : pick(options_.restMin, options_.restMax)) * 1e9);
     const Motion motion = starters()[std::min(
         starters().size() - 1,
         static_cast<std::size_t>(unit(rng_) * static_cast<double>(starters().size())))];
@@ -250,6 +257,7 @@ void SimulatedPartner::run() {
     const Eigen::Vector3d offset(pick(-options_.placeJitter, options_.placeJitter),
                                  pick(-options_.placeJitter, options_.placeJitter), 0.0);
     to.p += offset;
+    if (options_.shortcuts && !actions_.empty()) to = place;  // chained: no step, no rest
     mocap::SynthesisOptions o = mocap::randomSubject(motion, ++performance);
     o.body = body;
     o.variation.labelSwapProbability = 0.0;
@@ -282,13 +290,27 @@ void SimulatedPartner::run() {
   };
 
   const std::int64_t period = 10'000'000;  // 100 Hz
-  std::int64_t next = monotonicNs();
+  const bool virtualTime = options_.virtualNow != nullptr;
+  std::int64_t next = virtualTime ? options_.virtualNow->load() : monotonicNs();
   planNext(next);
   std::uint64_t robotSeq = 0;
-  RobotPalms robot;
+  RobotPalms robot, robotHome;
+  bool haveRobotHome = false;
   while (running_.load(std::memory_order_relaxed)) {
     const std::int64_t now = next;
     world_.robotPalms().readLatest(robot, robotSeq);
+    // Where the robot's hands rest (its first report): a person waits for or slows down to a
+    // robot hand that is coming out to meet theirs, not for one hanging at the robot's side.
+    if (!haveRobotHome && robotSeq > 0) {
+      robotHome = robot;
+      haveRobotHome = true;
+    }
+    const auto reaching = [&](int side) {
+      const auto k = static_cast<std::size_t>(side);
+      return haveRobotHome &&
+             (Eigen::Vector3d::Map(robot.p[k].data()) - Eigen::Vector3d::Map(robotHome.p[k].data()))
+                     .norm() > 0.10;
+    };
     const mocap::MarkerSequence* source = &cleanClip;
     int frame = 0;
     if (phase == Phase::Rest) {
@@ -314,6 +336,7 @@ void SimulatedPartner::run() {
         double closest = 1e9;
         for (int h = 0; h < 2; ++h) {
           for (int side = 0; side < 2; ++side) {
+            if (!reaching(side)) continue;
             closest = std::min(
                 closest, (palmOf(set_, pos, h == 0) -
                           Eigen::Vector3d::Map(robot.p[static_cast<std::size_t>(side)].data()))
@@ -335,6 +358,7 @@ void SimulatedPartner::run() {
         double closest = 1e9;
         for (int h = 0; h < 2; ++h) {
           for (int side = 0; side < 2; ++side) {
+            if (!reaching(side)) continue;
             closest = std::min(
                 closest, (palmOf(set_, pos, h == 0) -
                           Eigen::Vector3d::Map(robot.p[static_cast<std::size_t>(side)].data()))
@@ -346,6 +370,21 @@ void SimulatedPartner::run() {
         if ((met && closest > 2.0 * options_.meetDistance) ||
             static_cast<double>(now - holdStart) * 1e-9 > options_.holdTimeout) {
           phase = Phase::Return;
+          if (options_.shortcuts) {
+            // A short-cut: straight from the held hands into the next interaction, without
+            // returning home (blended over blendSeconds from the held pose).
+            for (int k = 0; k < markers; ++k) {
+              blendFrom[static_cast<std::size_t>(k)] = place * cleanClip.position(holdFrame, k);
+            }
+            actions_.back().endNs = now;
+            actions_.back().heldForContact = met;
+            planNext(now);
+            phase = Phase::Reach;
+            clipTime = kShortcutEntrySeconds;
+            met = false;
+            blendStart = now;
+            actions_.back().startNs = now;
+          }
         }
       } else {
         // Near the robot's palm a person slows down (hands meet, they do not collide): the
@@ -356,6 +395,7 @@ void SimulatedPartner::run() {
         double closest = 1e9;
         for (int h = 0; h < 2; ++h) {
           for (int side = 0; side < 2; ++side) {
+            if (!reaching(side)) continue;
             closest = std::min(
                 closest, (palmOf(set_, pos, h == 0) -
                           Eigen::Vector3d::Map(robot.p[static_cast<std::size_t>(side)].data()))
@@ -375,9 +415,19 @@ void SimulatedPartner::run() {
       }
     }
     PartnerPalms palms;
+    const double blend = blendStart >= 0
+                             ? static_cast<double>(now - blendStart) * 1e-9 / options_.blendSeconds
+                             : 1.0;
+    if (blend >= 1.0) blendStart = -1;
     for (int k = 0; k < markers; ++k) {
       vis[static_cast<std::size_t>(k)] = source->isVisible(frame, k) ? 1 : 0;
       pos[static_cast<std::size_t>(k)] = place * source->position(frame, k);
+      if (blend < 1.0) {
+        const double b = blend * blend * (3.0 - 2.0 * blend);
+        pos[static_cast<std::size_t>(k)] =
+            blendFrom[static_cast<std::size_t>(k)] +
+            b * (pos[static_cast<std::size_t>(k)] - blendFrom[static_cast<std::size_t>(k)]);
+      }
     }
     for (int h = 0; h < 2; ++h) {
       palms.valid[static_cast<std::size_t>(h)] = true;
@@ -386,9 +436,18 @@ void SimulatedPartner::run() {
     world_.partnerPalms().publish(palms);
     sendFrame(now, pos, vis);
     next += period;
-    const timespec ts{static_cast<time_t>(next / 1'000'000'000),
-                      static_cast<long>(next % 1'000'000'000)};
-    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+    if (virtualTime) {
+      // Lock-step with the experiment's clock: this frame is done; wait for the next one's time.
+      doneUpTo_.store(now, std::memory_order_release);
+      while (running_.load(std::memory_order_relaxed) &&
+             options_.virtualNow->load(std::memory_order_acquire) < next) {
+        std::this_thread::yield();
+      }
+    } else {
+      const timespec ts{static_cast<time_t>(next / 1'000'000'000),
+                        static_cast<long>(next % 1'000'000'000)};
+      clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+    }
   }
 }
 

@@ -5,6 +5,8 @@ target_sources(mimetic_firmware PRIVATE
   src/daemon/symbolic_layer.cpp
   src/daemon/simulation.cpp
   src/daemon/daemon_shell.cpp
+  src/daemon/session.cpp
+  src/daemon/virtual_session.cpp
   src/daemon/daemon.cpp
   ${CMAKE_SOURCE_DIR}/tools/mimetic/plot.cpp  # the project's gnuplot helper (also the CLI's)
 )

@@ -56,13 +56,11 @@ SymbolicLayer::~SymbolicLayer() {
 void SymbolicLayer::start() {
   running_ = true;
   thread_ = std::thread([this] {
-    const double cpu0 = threadCpuSeconds();
     while (running_.load(std::memory_order_relaxed)) {
       drain();
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     drain();
-    stats_.cpuSeconds += threadCpuSeconds() - cpu0;
   });
 }
 
@@ -72,8 +70,10 @@ void SymbolicLayer::stop() {
 }
 
 void SymbolicLayer::drain() {
+  const double cpu0 = threadCpuSeconds();
   hal::MocapFrame f;
   while (frames_.tryPop(f)) process(f);
+  stats_.cpuSeconds += threadCpuSeconds() - cpu0;  // the layer's own work, on whichever thread
 }
 
 void SymbolicLayer::process(const hal::MocapFrame& frame) {

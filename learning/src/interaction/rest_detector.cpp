@@ -63,6 +63,7 @@ bool RestDetector::update(const double* values, const std::uint8_t* mask) noexce
     if (!ok(hx) || !ok(hy) || !ok(hz) || !ok(shoulder)) return rest_;
     if (hz > shoulder - options_.handsBelowShoulders) return rest_;
     if (std::hypot(hx, hy) > options_.handsNearBody) return rest_;
+    if (hx > options_.handsForward) return rest_;  // held out in front: a low five or low ten
   }
   // Still: every upper-body coordinate within stillRange over the window.
   for (int i = mocap::kBaseFeatureDims; i < dims_; ++i) {

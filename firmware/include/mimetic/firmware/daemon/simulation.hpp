@@ -96,6 +96,12 @@ struct PartnerOptions {
   double holdTimeout = 3.0;             ///< [s] holding the hands out for the robot
   double meetDistance = 0.07;           ///< [m] palm to palm counts as met
   std::uint16_t port = 0;               ///< the daemon's mocap port on 127.0.0.1
+  /// Short-cut connections: the next interaction starts straight from the last one's held
+  /// hands, without returning home or resting (the paper's two failures, sec. 6.4).
+  bool shortcuts = false;
+  double blendSeconds = 0.4;  ///< [s] from the held pose into the next performance
+  /// Virtual time (virtual_session.hpp): frames at these times, in lock-step; null: real time.
+  const std::atomic<std::int64_t>* virtualNow = nullptr;
 };
 
 class SimulatedPartner {
@@ -110,6 +116,8 @@ class SimulatedPartner {
   /// Read after stop().
   const std::vector<PartnerAction>& actions() const noexcept { return actions_; }
   std::uint64_t framesSent() const noexcept { return sent_; }
+  /// Virtual time: the time of the last frame sent (every frame up to it is out).
+  std::int64_t doneUpTo() const noexcept { return doneUpTo_.load(std::memory_order_acquire); }
 
  private:
   void run();
@@ -126,6 +134,7 @@ class SimulatedPartner {
   std::uint64_t sent_ = 0;
   std::uint32_t sequence_ = 0;
   std::atomic<bool> running_{false};
+  std::atomic<std::int64_t> doneUpTo_{0};
   std::thread thread_;
 };
 

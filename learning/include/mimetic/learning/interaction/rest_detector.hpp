@@ -23,6 +23,9 @@ struct RestOptions {
   double stillRange = 0.03;          ///< [m]: 2 mm marker noise spans about 8 mm over 30 frames
   double handsBelowShoulders = 0.3;  ///< [m]
   double handsNearBody = 0.3;        ///< [m], horizontal distance of each hand from the base
+  /// [m] how far in front of the base (its x) a resting hand may be: a held low five or low ten
+  /// request is still and low too, but its hand is held out in front (measured: rest 0.0-0.1 m).
+  double handsForward = 0.15;
 };
 
 class RestDetector {

@@ -1,0 +1,27 @@
+#pragma once
+// The experiment of sec. 6.4 in simulation, in virtual time (`mimetic experiment interaction`):
+// the same firmware loop, symbolic layer, damping design, simulated robot and simulated partner
+// as `mimeticd --sim`, run in lock-step on a virtual clock as fast as the machine allows (the
+// paper's 17 minutes in about a minute), deterministic for a seed. Loop latency is not measured
+// (no real time passes); everything else is reported as by the daemon.
+
+#include <string>
+
+#include "mimetic/firmware/daemon/daemon.hpp"
+#include "mimetic/firmware/daemon/daemon_config.hpp"
+
+namespace mimetic::firmware::daemon {
+
+struct VirtualSessionOptions {
+  double minutes = 17.0;  ///< of simulated time
+  unsigned seed = 1;      ///< the partner
+  /// Short-cut connections: the partner chains interactions without returning home.
+  bool shortcuts = false;
+  std::string outDir;  ///< summary.txt, interactions.csv, session.csv, session.png; "" none
+  bool verbose = false;
+};
+
+/// Runs the session; throws as runDaemon does on configuration problems.
+SessionReport runVirtualSession(const DaemonConfig& config, const VirtualSessionOptions& options);
+
+}  // namespace mimetic::firmware::daemon

@@ -1,0 +1,114 @@
+#include "mimetic/firmware/daemon/virtual_session.hpp"
+
+#include <atomic>
+#include <thread>
+
+#include "mimetic/firmware/daemon/damping_worker.hpp"
+#include "mimetic/firmware/daemon/session.hpp"
+#include "mimetic/firmware/rt/tick_clock.hpp"
+
+namespace mimetic::firmware::daemon {
+
+SessionReport runVirtualSession(const DaemonConfig& config, const VirtualSessionOptions& o) {
+  const std::unique_ptr<SessionModels> models = loadSessionModels(config);
+  constexpr std::int64_t kStart = 1'000'000'000;  // virtual ns
+  std::int64_t bootNow = kStart;
+
+  SimulatedRobot sim(models->can, models->robot);
+  hal::RobotIo io(models->can, sim.masterChannels());
+  hal::canopen::BootClock boot;
+  boot.now = [&] { return static_cast<std::uint64_t>(bootNow); };
+  boot.idle = [&] {
+    bootNow += 100'000;
+    sim.plant().poll(static_cast<std::uint64_t>(bootNow));
+  };
+  io.configure(boot);
+
+  hal::MocapReceiverConfig mc;
+  mc.bindAddress = "127.0.0.1";
+  mc.port = 0;
+  mc.limits.markerIds = static_cast<std::uint16_t>(models->markers.markers.size());
+  hal::MocapReceiver mocap(mc);
+  const auto x = std::make_unique<Exchanges>();
+  FirmwareLoop loop(loopParts(*models, io, &mocap, *x), loopOptionsOf(config));
+  loop.setPrimitivesReady(true);
+  loop.setWorld(&sim);
+  loop.bootDone(true);
+  DampingWorker damping(loop.markerController(), x->dampingRequests, x->dampingResults);
+  SymbolicLayer symbolic(models->markers, models->motions, models->interactions, x->toSymbolic,
+                         x->decisions);
+
+  rt::RtSetup setup = rtSetupOf(config);
+  setup.fifoPriority = 0;  // nothing to schedule: the ticks run in this thread
+  rt::PeriodicThread ticks(loop, setup);
+  rt::VirtualClock clock(bootNow);
+  std::atomic<std::int64_t> virtualNow{bootNow};
+  PartnerOptions po;
+  po.seed = o.seed;
+  po.port = mocap.port();
+  po.shortcuts = o.shortcuts;
+  po.virtualNow = &virtualNow;
+  std::unique_ptr<SimulatedPartner> partner;
+
+  const std::int64_t start = clock.nowNs();
+  const auto totalTicks =
+      static_cast<std::uint64_t>(o.minutes * 60.0 / (config.loop.periodMs * 1e-3));
+  const std::uint64_t chunk = std::max<std::uint64_t>(
+      1, static_cast<std::uint64_t>(10.0 / config.loop.periodMs));  // one mocap frame
+  std::vector<Telemetry> series;
+  series.reserve(static_cast<std::size_t>(o.minutes * 60.0 * 100.0) + 16);
+  Telemetry t;
+  std::uint64_t seq = 0, done = 0;
+  bool asked = false;
+  std::uint64_t sinceDamping = 0;
+  std::int64_t partnerSince = 0;
+  while (done < totalTicks) {
+    done += ticks.runSynchronously(chunk, clock);
+    const std::int64_t now = clock.nowNs();
+    if (partner) {
+      // The partner's frames up to now are out (over loopback UDP, delivered at once).
+      virtualNow.store(now, std::memory_order_release);
+      while (partner->doneUpTo() + 10'000'000 <= now) std::this_thread::yield();
+    }
+    symbolic.drain();
+    sinceDamping += chunk;
+    if (static_cast<double>(sinceDamping) * config.loop.periodMs >= config.damping.periodMs) {
+      damping.designOnce();
+      sinceDamping = 0;
+    }
+    if (x->telemetryMirror.readLatest(t, seq) && series.size() < series.capacity()) {
+      series.push_back(t);
+    }
+    if (!asked && loop.supervisor().state() == supervisor::State::Idle) {
+      partner = std::make_unique<SimulatedPartner>(models->markers, models->references, sim, po);
+      virtualNow.store(now);
+      partner->start();
+      partnerSince = now;
+      asked = true;
+    }
+    if (partnerSince > 0 && now - partnerSince >= 300'000'000) {
+      // The simulated operator, once the partner's markers stream: arm, mode interaction.
+      OperatorRequest r;
+      r.kind = OperatorRequest::Kind::Mode;
+      r.modeEvent = supervisor::EventType::RequestInteraction;
+      r.armed = true;
+      x->requests.tryPush(r);
+      partnerSince = 0;
+    }
+  }
+  if (partner) partner->stop();
+  if (o.verbose && partner) {
+    say("partner frames sent %llu, mocap accepted %llu (gaps %llu, stale %llu), symbolic frames "
+        "%llu",
+        static_cast<unsigned long long>(partner->framesSent()),
+        static_cast<unsigned long long>(mocap.stats().accepted),
+        static_cast<unsigned long long>(mocap.stats().gaps),
+        static_cast<unsigned long long>(mocap.stats().stale),
+        static_cast<unsigned long long>(symbolic.stats().frames));
+  }
+  SessionRecord record{config,  *models, loop,  symbolic.stats(), partner.get(), &sim,    series,
+                       nullptr, done,    start, o.minutes * 60.0, o.verbose,     o.outDir};
+  return reportSession(record);
+}
+
+}  // namespace mimetic::firmware::daemon
