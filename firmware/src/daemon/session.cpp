@@ -192,6 +192,15 @@ SessionReport reportSession(const SessionRecord& s) {
                    static_cast<double>(answer->receivedAtNs - answer->decidedAtNs) * 1e-6);
       ++r.contactInteractions;
       if (answer->contact) ++r.contacts;
+      if (s.sim != nullptr) {
+        if (r.worldContacts < 0) r.worldContacts = 0;
+        for (std::int64_t c : s.sim->contactStarts()) {
+          if (c >= answer->receivedAtNs && c <= a.endNs) {
+            ++r.worldContacts;
+            break;
+          }
+        }
+      }
       r.peakForceMax = std::max(r.peakForceMax, answer->peakForceN);
       closest.push_back(answer->closestPalmM);
     }
@@ -267,7 +276,8 @@ SessionReport reportSession(const SessionRecord& s) {
        << "  answered: " << r.decided
        << ", with the cooperative answer (interaction recognized): " << r.answeredRight << "\n"
        << "  the partner's motion primitive recognized at the decision: " << r.motionRight << "\n"
-       << "  contacts established: " << r.contacts << " of " << r.contactInteractions << "\n"
+       << "  contacts established: " << r.contacts << " of " << r.contactInteractions
+       << " felt by the wrists; palms touched in the simulated world: " << r.worldContacts << "\n"
        << "  peak contact force: " << r.peakForceMax << " N (limit " << s.config.contact.forceLimitN
        << " N: " << (r.forceWithinLimit ? "within" : "EXCEEDED") << ")\n"
        << "  closest palm distance, median: " << r.closestPalmMedian << " m\n"

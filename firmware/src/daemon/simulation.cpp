@@ -91,6 +91,7 @@ SimulatedRobot::SimulatedRobot(const hal::bus::CanConfig& can, const RobotModel&
       o);
   base0_ = standingBasePose(robot, home);
   base0Inverse_ = base0_.inverse();
+  contactStarts_.reserve(100000);
 }
 
 SimulatedRobot::~SimulatedRobot() = default;
@@ -141,7 +142,9 @@ void SimulatedRobot::step(std::int64_t nowNs) noexcept {
     }
   }
   plant_->poll(static_cast<std::uint64_t>(nowNs));
+  bool touching = false;
   for (int side = 0; side < 2; ++side) {
+    touching = touching || plant_->contactDepth(side == 0 ? right_ : left_) > 0.0;
     const double depth = plant_->contactDepth(side == 0 ? right_ : left_);
     if (depth > peakDepth_) {
       peakDepth_ = depth;
@@ -156,6 +159,10 @@ void SimulatedRobot::step(std::int64_t nowNs) noexcept {
       }
     }
   }
+  if (touching && !inContact_ && contactStarts_.size() < contactStarts_.capacity()) {
+    contactStarts_.push_back(nowNs);  // reserved at construction: no allocation here
+  }
+  inContact_ = touching;
   if (++steps_ % 5 == 0) {  // 10 ms: the partner looks at the robot's hands
     RobotPalms r;
     for (int side = 0; side < 2; ++side) {

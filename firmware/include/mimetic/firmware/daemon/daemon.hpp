@@ -30,7 +30,8 @@ struct SessionReport {
   int answeredRight = 0;        ///< ... with the cooperative answer (interaction recognized)
   int motionRight = 0;          ///< ... whose motion primitive the symbolic layer recognized
   int contactInteractions = 0;  ///< answered right with an expected contact
-  int contacts = 0;             ///< ... where a wrist felt the partner
+  int contacts = 0;             ///< ... where a wrist felt the partner (the firmware's view)
+  int worldContacts = -1;       ///< ... where the palms touched in the simulated world (-1: none)
   double peakForceMax = 0.0;    ///< [N] over all
   bool forceWithinLimit = true;
   double closestPalmMedian = 0.0;        ///< [m]

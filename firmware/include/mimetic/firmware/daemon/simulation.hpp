@@ -58,6 +58,8 @@ class SimulatedRobot final : public WorldStep {
   rt::LatestValue<RobotPalms>& robotPalms() noexcept { return robotPalms_; }
   double peakContactDepth() const noexcept { return peakDepth_; }
   std::int64_t peakContactDepthNs() const noexcept { return peakDepthNs_; }
+  /// When a robot palm entered a partner's palm (contact began), in order (ground truth).
+  const std::vector<std::int64_t>& contactStarts() const noexcept { return contactStarts_; }
   /// The largest move of a partner palm between two of its frames [m] (a teleport check).
   double largestPalmJump() const noexcept { return largestJump_; }
 
@@ -75,6 +77,8 @@ class SimulatedRobot final : public WorldStep {
   double stiffness_ = 2000.0, radius_ = 0.04;
   double peakDepth_ = 0.0;
   std::int64_t peakDepthNs_ = 0;
+  std::vector<std::int64_t> contactStarts_;
+  bool inContact_ = false;
   double largestJump_ = 0.0;
   std::array<bool, 4> seenCenter_{};
   std::array<Eigen::Vector3d, 4> previousCenter_{};
