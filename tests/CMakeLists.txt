@@ -2,6 +2,7 @@
 #   unit      self-contained, no external data
 #   realdata  reads ../shared/data (MIMETIC_DATA_DIR); skips with a printed reason if absent
 #   hil       hardware-in-loop on a kernel vcan inside user-mode Linux (issue 7)
+#   integration  whole-daemon sessions (dev build only in tools/test-all.sh)
 find_package(GTest REQUIRED)
 find_package(orocos_kdl REQUIRED)
 include(GoogleTest)
@@ -185,7 +186,7 @@ set_tests_properties(cli.imitate_synthetic PROPERTIES LABELS unit
 # The experiment of sec. 6.4 in virtual time: one simulated minute of the firmware with the partner.
 add_test(NAME cli.experiment_interaction
   COMMAND mimetic experiment interaction --minutes 1 --seed 2 -o ${CMAKE_BINARY_DIR}/cli_interaction)
-set_tests_properties(cli.experiment_interaction PROPERTIES LABELS unit
+set_tests_properties(cli.experiment_interaction PROPERTIES LABELS integration
   PASS_REGULAR_EXPRESSION "with the cooperative answer \\(interaction recognized\\): [1-9]")
 add_test(NAME cli.imitate_bad_robot
   COMMAND mimetic imitate synthetic:squat --robot ${CMAKE_SOURCE_DIR}/config/robots/README.md -o ${CMAKE_BINARY_DIR}/cli_bad)

@@ -14,7 +14,13 @@ for preset in dev asan; do
   cmake --preset "$preset" -G Ninja >/dev/null
   cmake --build --preset "$preset" -j "$jobs"
   echo "== test ($preset)"
-  ctest --preset "$preset" -j "$jobs"
+  # The `integration` label (whole-daemon sessions) runs in the dev build only: under ASan a
+  # session takes minutes and the tick's memory and locking are checked by test_fw_loop there.
+  if [ "$preset" = asan ]; then
+    ctest --preset "$preset" -j "$jobs" -LE integration
+  else
+    ctest --preset "$preset" -j "$jobs"
+  fi
   # Skipped tests (realdata without ../shared/data) say why in their output; show it.
   grep -h "^shared data file .* not found" "build/$preset/Testing/Temporary/LastTest.log" \
     | sort -u | sed 's/^/skipped: /' || true

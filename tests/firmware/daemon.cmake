@@ -2,7 +2,9 @@
 mimetic_add_test(test_fw_daemon unit test_daemon_config.cpp)
 target_link_libraries(test_fw_daemon PRIVATE mimetic::firmware)
 # mimeticd --sim end to end: a 30 s session in real time with the shell read through its pty.
-mimetic_add_test(test_fw_session unit test_daemon_session.cpp)
+# Label `integration`: a real-time run of the whole daemon; tools/test-all.sh runs it in the dev
+# build only (under ASan it takes 70 s and adds nothing test_fw_loop does not check there).
+mimetic_add_test(test_fw_session integration test_daemon_session.cpp)
 target_link_libraries(test_fw_session PRIVATE mimetic::firmware)
 # The 2 ms tick allocates nothing and takes no lock: the --sim stack on a virtual clock, with the
 # allocation guard and the lock counter (support/lock_counter.cpp interposes the pthread, semaphore
