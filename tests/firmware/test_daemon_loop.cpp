@@ -39,6 +39,7 @@
 #include "mimetic/firmware/daemon/daemon_config.hpp"
 #include "mimetic/firmware/daemon/damping_worker.hpp"
 #include "mimetic/firmware/daemon/firmware_loop.hpp"
+#include "mimetic/firmware/daemon/session.hpp"
 #include "mimetic/firmware/daemon/simulation.hpp"
 #include "mimetic/firmware/rt/periodic_thread.hpp"
 #include "mimetic/firmware/rt/tick_clock.hpp"
@@ -161,29 +162,6 @@ TEST(LockCounter, CountsPerThread) {
 }
 
 // ---- the loop ----
-
-// runDaemon's loopOptionsOf (daemon.cpp, not exported): the loop tuned by the daemon config.
-LoopOptions loopOptionsOf(const DaemonConfig& c) {
-  LoopOptions o;
-  o.periodS = c.loop.periodMs * 1e-3;
-  o.monitors.mocapDegradeMs = c.monitors.mocapDegradedMs;
-  o.monitors.mocapLossLimitMs = c.monitors.mocapLostMs;
-  o.monitors.staleDampingLimitMs = c.damping.staleMs;
-  o.monitors.staleFeedbackCycles = c.monitors.staleFeedbackCycles;
-  o.monitors.jointLimitMarginRad = c.monitors.jointLimitMarginRad;
-  o.monitors.velocityLimitFactor = c.monitors.velocityLimitFactor;
-  o.monitors.minUsableMarkers = c.monitors.minUsableMarkers;
-  o.homing.speedFraction = c.homing.speedFraction;
-  o.homing.minSeconds = c.homing.minSeconds;
-  o.contact.dMin = c.contact.dMinM;
-  o.contact.dFree = c.contact.dFreeM;
-  o.contact.control = contactMarkerControl();
-  o.labToRobot.R =
-      Eigen::AngleAxisd(c.mocap.labToRobot.yawDeg * M_PI / 180.0, Eigen::Vector3d::UnitZ())
-          .toRotationMatrix();
-  o.labToRobot.p = c.mocap.labToRobot.translation;
-  return o;
-}
 
 // What the tick does on behalf of the simulated world rather than the firmware: the plant's
 // turn (WorldStep) and the in-process CAN bus under the master's channels, which stand in for
