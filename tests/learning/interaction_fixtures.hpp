@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "mimetic/learning/interaction/active_involvement.hpp"
 #include "mimetic/learning/interaction/interaction_primitives.hpp"
 #include "mimetic/learning/interaction/paper_interactions.hpp"
 
@@ -14,17 +15,9 @@ using mocap::Motion;
 
 inline constexpr double kRate = 10.0;  // symbolic frames per second
 
+// How a cooperative partner meets the robot's hands in each motion (active_involvement.hpp).
 inline Correspondence correspondenceOf(Motion m) {
-  switch (m) {
-    case Motion::HomePositioning:
-      return Correspondence::None;
-    case Motion::HighTen:
-    case Motion::LowTenRequest:
-    case Motion::LowTenAnswer:
-      return Correspondence::Opposite;
-    default:
-      return Correspondence::Same;
-  }
+  return simulatedMeeting(m);
 }
 
 // One episode as learning by active involvement yields it: Home, the robot's motion, the

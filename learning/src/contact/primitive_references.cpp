@@ -23,15 +23,6 @@ using mocap::Motion;
 constexpr double kDt = 0.002;
 constexpr int kDampingPeriod = 25;  // the 50 ms thread
 
-mocap::MarkerSequence cleanPerformance(Motion m, unsigned seed, const mocap::MarkerSet& set) {
-  mocap::SynthesisOptions o = mocap::randomSubject(m, seed);
-  o.variation.noise = 0.0;
-  o.variation.occlusionRate = 0.0;
-  o.variation.labelSwapProbability = 0.0;
-  o.variation.placement = Pose();
-  return mocap::synthesize(o, set);
-}
-
 // The robot's targets: the demonstration retargeted (sec. 3.1).
 mocap::MarkerSequence retargeted(const mocap::MarkerSequence& demo, const mocap::MarkerSet& set,
                                  const RobotModel& robot, const Pose& base0,
@@ -139,7 +130,8 @@ PrimitiveReferences buildPrimitiveReferences(const RobotModel& robot, const moca
   for (Motion m : mocap::interactionMotions()) {
     PrimitiveReference r;
     r.motion = m;
-    r.targets = retargeted(cleanPerformance(m, options.robotSeed, set), set, robot, base0, q0);
+    r.targets =
+        retargeted(interaction::cleanPerformance(m, options.robotSeed, set), set, robot, base0, q0);
     r.rateHz = r.targets.rateHz;
     r.partnerPlace = turn;
     r.partnerPlace.p = Eigen::Vector3d(1.6, 0.0, 0.0);  // no contact: a step away
@@ -150,7 +142,7 @@ PrimitiveReferences buildPrimitiveReferences(const RobotModel& robot, const moca
     }
     const auto palms = freePalms(robot, r.targets, options.contact, base0, q0);
     const mocap::MarkerSequence partner =
-        cleanPerformance(interaction::cooperativeAnswer(m), options.partnerSeed, set);
+        interaction::cleanPerformance(interaction::cooperativeAnswer(m), options.partnerSeed, set);
     // Which robot hands meet which of the partner's: both for the two-handed (opposite)
     // interactions, else the robot hand that reaches farthest with the partner's same hand.
     const auto reachOf = [](const std::vector<Eigen::Vector3d>& path, int& frame) {

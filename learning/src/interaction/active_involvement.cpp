@@ -19,16 +19,6 @@ using mocap::Motion;
 
 constexpr double kRate = 100.0;  // the synthetic people's capture rate [Hz]
 
-MarkerSequence performance(Motion m, unsigned seed, const mocap::MarkerSet& set) {
-  mocap::SynthesisOptions o = mocap::randomSubject(m, seed);
-  o.variation.noise = 0.0;
-  o.variation.occlusionRate = 0.0;
-  o.variation.labelSwapProbability = 0.0;
-  o.variation.placement = Pose();
-  o.rateHz = kRate;
-  return mocap::synthesize(o, set);
-}
-
 // The frame where one of `hands` reaches forward (+x) most; `which` and `hand` tell which
 // marker and where.
 int reachPeak(const MarkerSequence& s, std::initializer_list<int> hands, int& which,
@@ -86,6 +76,16 @@ void dropTransients(std::vector<int>& partner, int home) {
 
 }  // namespace
 
+MarkerSequence cleanPerformance(Motion m, unsigned seed, const mocap::MarkerSet& set) {
+  mocap::SynthesisOptions o = mocap::randomSubject(m, seed);
+  o.variation.noise = 0.0;
+  o.variation.occlusionRate = 0.0;
+  o.variation.labelSwapProbability = 0.0;
+  o.variation.placement = Pose();
+  o.rateHz = kRate;
+  return mocap::synthesize(o, set);
+}
+
 Correspondence simulatedMeeting(Motion m) noexcept {
   switch (m) {
     case Motion::HomePositioning:
@@ -106,8 +106,8 @@ FacingPair facingPair(Motion selfMotion, unsigned selfSeed, Motion partnerMotion
   if (rh < 0 || lh < 0) {
     throw std::invalid_argument("marker set '" + set.name + "' has no r_hand / l_hand markers");
   }
-  const MarkerSequence self = performance(selfMotion, selfSeed, set);
-  const MarkerSequence other = performance(partnerMotion, partnerSeed, set);
+  const MarkerSequence self = cleanPerformance(selfMotion, selfSeed, set);
+  const MarkerSequence other = cleanPerformance(partnerMotion, partnerSeed, set);
   int selfMarker = rh, otherMarker = rh;
   Eigen::Vector3d selfHand, otherHand;
   const int selfPeak = reachPeak(self, {rh, lh}, selfMarker, selfHand);

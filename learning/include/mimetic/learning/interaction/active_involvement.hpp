@@ -37,6 +37,10 @@ struct ActiveInvolvementOptions {
   bool dropTransientLabels = true;
 };
 
+/// A synthetic person (mocap::randomSubject(m, seed)) performing `m` at 100 Hz without marker
+/// noise, occlusions, label swaps or placement: a body, not a recording.
+mocap::MarkerSequence cleanPerformance(mocap::Motion m, unsigned seed, const mocap::MarkerSet& set);
+
 /// Two people (or the robot and a person) facing each other at 100 Hz in one world frame.
 struct FacingPair {
   mocap::MarkerSequence self, partner;   ///< equal frame counts, rest added before and after
