@@ -318,6 +318,22 @@ void SimulatedPartner::run() {
              (Eigen::Vector3d::Map(robot.p[k].data()) - Eigen::Vector3d::Map(robotHome.p[k].data()))
                      .norm() > 0.10;
     };
+    // The closest of the partner's palms (at frame f of seq, placed; left in pos) to a robot palm
+    // that is reaching out [m]; 1e9 when none is.
+    const auto closestToRobot = [&](const mocap::MarkerSequence& seq, int f) {
+      for (int k = 0; k < markers; ++k)
+        pos[static_cast<std::size_t>(k)] = place * seq.position(f, k);
+      double closest = 1e9;
+      for (int h = 0; h < 2; ++h) {
+        for (int side = 0; side < 2; ++side) {
+          if (!reaching(side)) continue;
+          const Eigen::Vector3d robotPalm =
+              Eigen::Vector3d::Map(robot.p[static_cast<std::size_t>(side)].data());
+          closest = std::min(closest, (palmOf(set_, pos, h == 0) - robotPalm).norm());
+        }
+      }
+      return closest;
+    };
     const mocap::MarkerSequence* source = &cleanClip;
     int frame = 0;
     if (phase == Phase::Rest) {
@@ -337,19 +353,7 @@ void SimulatedPartner::run() {
       source = &clip;
       if (phase == Phase::Reach) {
         // Like a person meeting a hand, it stops reaching where the robot's palm already is.
-        for (int k = 0; k < markers; ++k) {
-          pos[static_cast<std::size_t>(k)] = place * clip.position(frame, k);
-        }
-        double closest = 1e9;
-        for (int h = 0; h < 2; ++h) {
-          for (int side = 0; side < 2; ++side) {
-            if (!reaching(side)) continue;
-            closest = std::min(
-                closest, (palmOf(set_, pos, h == 0) -
-                          Eigen::Vector3d::Map(robot.p[static_cast<std::size_t>(side)].data()))
-                             .norm());
-          }
-        }
+        const double closest = closestToRobot(clip, frame);
         if (frame >= holdFrame || closest < options_.meetDistance + 0.03) {
           phase = Phase::Hold;
           holdStart = now;
@@ -359,19 +363,7 @@ void SimulatedPartner::run() {
       if (phase == Phase::Hold) {
         frame = holdFrame;
         source = &cleanClip;
-        for (int k = 0; k < markers; ++k) {
-          pos[static_cast<std::size_t>(k)] = place * cleanClip.position(holdFrame, k);
-        }
-        double closest = 1e9;
-        for (int h = 0; h < 2; ++h) {
-          for (int side = 0; side < 2; ++side) {
-            if (!reaching(side)) continue;
-            closest = std::min(
-                closest, (palmOf(set_, pos, h == 0) -
-                          Eigen::Vector3d::Map(robot.p[static_cast<std::size_t>(side)].data()))
-                             .norm());
-          }
-        }
+        const double closest = closestToRobot(cleanClip, holdFrame);
         if (closest < options_.meetDistance) met = true;
         // Released once the robot's hand has met it and drawn back, or after the timeout.
         if ((met && closest > 2.0 * options_.meetDistance) ||
@@ -396,19 +388,7 @@ void SimulatedPartner::run() {
       } else {
         // Near the robot's palm a person slows down (hands meet, they do not collide): the
         // performance runs at down to 15 % of its speed within 5-15 cm of the robot's palm.
-        for (int k = 0; k < markers; ++k) {
-          pos[static_cast<std::size_t>(k)] = place * clip.position(frame, k);
-        }
-        double closest = 1e9;
-        for (int h = 0; h < 2; ++h) {
-          for (int side = 0; side < 2; ++side) {
-            if (!reaching(side)) continue;
-            closest = std::min(
-                closest, (palmOf(set_, pos, h == 0) -
-                          Eigen::Vector3d::Map(robot.p[static_cast<std::size_t>(side)].data()))
-                             .norm());
-          }
-        }
+        const double closest = closestToRobot(clip, frame);
         const double pace = std::clamp((closest - 0.05) / 0.10, 0.15, 1.0);
         clipTime += pace * static_cast<double>(period) * 1e-9;
       }
