@@ -39,12 +39,28 @@ target_link_libraries(mimetic_test_support PUBLIC mimetic::control mimetic::mode
 target_compile_definitions(mimetic_test_support PRIVATE
   MIMETIC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" MIMETIC_TEST_DATA_DIR="${MIMETIC_DATA_DIR}")
 
-# mimetic_add_test(NAME LABEL sources...)
+# mimetic_add_test(NAME LABEL sources... [WHOLE_SUITES suite...])
+# Each test of the binary is a ctest test of its own, except the suites in WHOLE_SUITES: each of
+# those runs as one ctest test (one process), so the trained models its tests share (function-local
+# statics) are trained once rather than once per test (under ASan a training takes about 20 s).
 function(mimetic_add_test name label)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "" "WHOLE_SUITES")
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE mimetic_test_support GTest::gtest_main mimetic_warnings)
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label}
-    SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" DISCOVERY_TIMEOUT 60)
+  set(skipped "\\[  SKIPPED \\]")
+  set(whole "")
+  foreach(suite IN LISTS arg_WHOLE_SUITES)
+    add_test(NAME ${suite} COMMAND ${name} --gtest_filter=${suite}.*)
+    set_tests_properties(${suite} PROPERTIES LABELS ${label} SKIP_REGULAR_EXPRESSION "${skipped}")
+    list(APPEND whole "${suite}.*")
+  endforeach()
+  set(filter "")
+  if(whole)
+    list(JOIN whole ":" patterns)
+    set(filter TEST_FILTER "-${patterns}")
+  endif()
+  gtest_discover_tests(${name} ${filter} PROPERTIES LABELS ${label}
+    SKIP_REGULAR_EXPRESSION "${skipped}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
 mimetic_add_test(test_control unit
@@ -84,6 +100,7 @@ mimetic_add_test(test_hmm unit
   learning/test_hmm_extension.cpp
   learning/test_discrete_hmm.cpp
   learning/test_model_file.cpp
+  WHOLE_SUITES HmmSynthetic
 )
 target_link_libraries(test_hmm PRIVATE mimetic::learning)
 mimetic_add_test(test_realdata_mocap realdata
@@ -130,6 +147,7 @@ mimetic_add_test(test_interaction unit
   learning/test_interaction_tracker.cpp
   learning/test_rest_detector.cpp
   learning/test_active_involvement.cpp
+  WHOLE_SUITES MotionLayer ActiveInvolvement
 )
 target_link_libraries(test_interaction PRIVATE mimetic::learning)
 target_link_libraries(test_contact PRIVATE mimetic::learning)

@@ -1,35 +1,79 @@
 #!/usr/bin/env bash
 # Builds mimetic and runs every test, from a fresh Debian 12 machine: installs the
 # dependencies, builds the `dev` preset (warnings as errors) and the `asan` preset
-# (AddressSanitizer + UBSan), runs all ctest labels (unit, realdata, hil) in both,
-# and checks formatting and clang-tidy. Exit status 0 means everything passed.
+# (AddressSanitizer + UBSan), runs all ctest labels (unit, realdata, hil, integration) in dev and
+# all but integration in asan, and checks formatting and clang-tidy. Exit status 0 means
+# everything passed.
+#
+# On two cores the tests leave CPU idle (the HIL suite steps a user-mode Linux in lock-step, the
+# daemon session runs in real time, the package tests wait on dpkg), so the next compute-bound
+# step runs beside them under SCHED_IDLE: the asan build beside the dev tests, clang-tidy beside
+# the asan tests. SCHED_IDLE work only gets the CPU no test wants, so the tests run as if alone.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${MIMETIC_JOBS:-$(nproc)}
+logs=build/ci-logs
 
 tools/setup-deps.sh
+mkdir -p "$logs"
 
-for preset in dev asan; do
-  echo "== build ($preset)"
-  cmake --preset "$preset" -G Ninja >/dev/null
-  cmake --build --preset "$preset" -j "$jobs"
-  echo "== test ($preset)"
-  # The `integration` label (whole-daemon sessions) runs in the dev build only: under ASan a
-  # session takes minutes and the tick's memory and locking are checked by test_fw_loop there.
-  if [ "$preset" = asan ]; then
-    ctest --preset "$preset" -j "$jobs" -LE integration
-  else
-    ctest --preset "$preset" -j "$jobs"
+# stage TEXT: a heading with the time since the start, so a slow step shows in the log.
+stage() { echo "== $* [${SECONDS} s]"; }
+
+declare -A pids
+# A failing step ends the script; the background steps (each its own process group) end with it.
+trap 'for p in "${pids[@]}"; do kill -- "-$p" 2>/dev/null || true; done' EXIT
+
+# background NAME COMMAND...: runs COMMAND under SCHED_IDLE, its output in $logs/NAME.log.
+background() {
+  local name=$1
+  shift
+  setsid chrt --idle 0 nice -n 19 "$@" >"$logs/$name.log" 2>&1 &
+  pids[$name]=$!
+}
+
+# finish NAME: waits for the background step NAME, prints its output, fails if it failed.
+finish() {
+  local name=$1 status=0
+  wait "${pids[$name]}" || status=$?
+  unset "pids[$name]"
+  cat "$logs/$name.log"
+  if [ "$status" -ne 0 ]; then
+    stage "$name failed (exit $status)"
+    exit "$status"
   fi
+}
+
+# run_tests PRESET CTEST-ARGS...: the tests, then why any were skipped and the HIL verdict.
+run_tests() {
+  local preset=$1
+  shift
+  stage "test ($preset)"
+  ctest --preset "$preset" -j "$jobs" "$@"
   # Skipped tests (realdata without ../shared/data) say why in their output; show it.
   grep -h "^shared data file .* not found" "build/$preset/Testing/Temporary/LastTest.log" \
     | sort -u | sed 's/^/skipped: /' || true
   # ctest's hil.uml ran the HIL suite inside user-mode Linux (tests/hil/run-in-uml.sh): its verdict.
   grep -h "^run-in-uml: \|^HIL measurement:" "build/$preset/Testing/Temporary/LastTest.log" \
     | sed 's/^/hil: /' || true
-done
+}
 
-echo "== style"
+stage "build (dev)"
+cmake --preset dev -G Ninja >/dev/null
+cmake --build --preset dev -j "$jobs"
+cmake --preset asan -G Ninja >/dev/null
+
+background asan_build cmake --build --preset asan -j "$jobs"
+run_tests dev
+stage "build (asan), started beside the dev tests"
+finish asan_build
+
+# The `integration` label (whole-daemon sessions) runs in the dev build only: under ASan a
+# session takes minutes and the tick's memory and locking are checked by test_fw_loop there.
+background tidy cmake --build build/dev --target tidy
+run_tests asan -LE integration
+stage "style"
 cmake --build build/dev --target format-check
-cmake --build build/dev --target tidy
-echo "== all tests passed"
+stage "clang-tidy, started beside the asan tests"
+finish tidy
+stage "all tests passed"
