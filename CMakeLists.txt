@@ -48,6 +48,21 @@ if(MIMETIC_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Precompiled headers (the asan preset): parsing Eigen and GoogleTest costs a second or two of CPU
+# in every translation unit, a good part of a clean build on two cores. `mimetic_precompile(target
+# headers...)` precompiles the common standard headers plus the given ones. Off in dev and release:
+# there every file must include what it uses, and GCC 12 reports false -Warray-bounds in
+# std::string code that comes from a precompiled header (the asan preset does not report warnings;
+# dev enforces them).
+option(MIMETIC_PCH "Precompile Eigen, GoogleTest and the common standard headers" OFF)
+set(MIMETIC_PCH_STANDARD <algorithm> <array> <cmath> <cstdint> <functional> <memory> <optional>
+  <span> <string> <string_view> <vector>)
+function(mimetic_precompile target)
+  if(MIMETIC_PCH)
+    target_precompile_headers(${target} PRIVATE ${MIMETIC_PCH_STANDARD} ${ARGN})
+  endif()
+endfunction()
+
 # Where the real recordings and robot models live (tests label `realdata` skip without it).
 set(MIMETIC_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Shared real data folder")
 

@@ -57,6 +57,8 @@ contact:                                # hand-to-marker distance d (paper sec. 
 recorder:                               # black-box recorder (STYLE.md practice 7)
   seconds: 5                            # s, 1..60: ring length
   directory: ""                         # where dumps go; "" = <state_dir>/recordings
+  demonstrations: ""                    # Teaching's demonstrations; "" = <state_dir>/demonstrations
+  demonstration_seconds: 120            # s, 1..3600: longest demonstration (a longer one is cut)
 
 # Gains the operator may set from the shell: name [a-z][a-z0-9_]* (unique), unit, and
 # min <= default <= max in that unit. Giving `gains:` replaces the whole list; these are the

@@ -17,5 +17,6 @@ add_library(mimetic_control
 add_library(mimetic::control ALIAS mimetic_control)
 target_include_directories(mimetic_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mimetic_control PUBLIC Eigen3::Eigen PRIVATE mimetic_warnings)
+mimetic_precompile(mimetic_control <Eigen/Dense>)
 
 add_subdirectory(loader)

@@ -4,6 +4,7 @@
 # binary; the library exists so the tests link the same code.
 add_library(mimetic_firmware STATIC src/build_info.cpp)
 add_library(mimetic::firmware ALIAS mimetic_firmware)
+mimetic_precompile(mimetic_firmware <Eigen/Dense>)
 target_include_directories(mimetic_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mimetic_firmware PRIVATE mimetic_warnings)
 target_compile_definitions(mimetic_firmware PRIVATE MIMETIC_VERSION="${PROJECT_VERSION}")

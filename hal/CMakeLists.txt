@@ -7,6 +7,7 @@ add_library(mimetic_hal
   src/mocap_receiver.cpp
 )
 add_library(mimetic::hal ALIAS mimetic_hal)
+mimetic_precompile(mimetic_hal)
 target_include_directories(mimetic_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mimetic_hal PRIVATE mimetic_warnings)
 # The CAN channel (issue 7): abstract channel, SocketCAN backend, in-process bus for tests.

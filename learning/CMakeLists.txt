@@ -19,6 +19,7 @@ add_library(mimetic_learning
   src/mocap/asf_kinematics.cpp
   src/mocap/virtual_markers.cpp
   src/imitation/imitation.cpp
+  src/imitation/retargeting_calibration.cpp
   src/contact/high_five.cpp
   src/contact/person_geometry.cpp
   src/contact/primitive_references.cpp
@@ -41,6 +42,7 @@ add_library(mimetic_learning
   src/hmm/extension.cpp
 )
 add_library(mimetic::learning ALIAS mimetic_learning)
+mimetic_precompile(mimetic_learning <Eigen/Dense>)
 target_include_directories(mimetic_learning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mimetic_learning PUBLIC mimetic::control mimetic::model_loader
   PRIVATE mimetic_warnings)

@@ -3,6 +3,8 @@
 #   realdata  reads ../shared/data (MIMETIC_DATA_DIR); skips with a printed reason if absent
 #   hil       hardware-in-loop on a kernel vcan inside user-mode Linux (issue 7)
 #   integration  whole-daemon sessions (dev build only in tools/test-all.sh)
+#   slow      long statistical runs, also unit or realdata (dev build only)
+#   package   the Debian package and the systemd unit, also unit (dev build only)
 find_package(GTest REQUIRED)
 find_package(orocos_kdl REQUIRED)
 include(GoogleTest)
@@ -38,29 +40,66 @@ target_link_libraries(mimetic_test_support PUBLIC mimetic::control mimetic::mode
   mimetic_kdl_oracle urdfdom::urdfdom_model GTest::gtest PRIVATE mimetic_warnings)
 target_compile_definitions(mimetic_test_support PRIVATE
   MIMETIC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" MIMETIC_TEST_DATA_DIR="${MIMETIC_DATA_DIR}")
+# Every test binary reuses this one precompiled header (with MIMETIC_PCH): compiled once.
+mimetic_precompile(mimetic_test_support <Eigen/Dense> <gtest/gtest.h>)
 
-# mimetic_add_test(NAME LABEL sources... [WHOLE_SUITES suite...])
-# Each test of the binary is a ctest test of its own, except the suites in WHOLE_SUITES: each of
-# those runs as one ctest test (one process), so the trained models its tests share (function-local
-# statics) are trained once rather than once per test (under ASan a training takes about 20 s).
+# How the GoogleTest binaries become ctest tests. 0 (dev): one ctest test per gtest test, found
+# after the build (gtest_discover_tests). N > 0 (the asan preset): each binary runs as N shards
+# (GTEST_TOTAL_SHARDS / GTEST_SHARD_INDEX): an instrumented process takes about 0.2 s to start,
+# which over a thousand tests is minutes of CPU. A failing shard prints which of its tests failed.
+set(MIMETIC_TEST_SHARDS 0 CACHE STRING "0: a ctest test per gtest test; N: each test binary as N shards")
+
+# mimetic_add_test(NAME LABEL sources... [WHOLE_SUITES suite...] [SLOW_SUITES suite...])
+# Each test of the binary is a ctest test of its own (or runs in one of its shards), except the
+# suites in WHOLE_SUITES: each of those runs as one ctest test (one process), so the trained models
+# its tests share (function-local statics) are trained once rather than once per test (under ASan
+# a training takes about 20 s). SLOW_SUITES run whole too and are also labelled `slow`: the long
+# statistical runs (recognition tables, real clips through the whole controller) whose code the
+# shorter tests exercise; the ASan pass of tools/test-all.sh leaves them out.
 function(mimetic_add_test name label)
-  cmake_parse_arguments(PARSE_ARGV 2 arg "" "" "WHOLE_SUITES")
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "" "WHOLE_SUITES;SLOW_SUITES")
   add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
+  if(MIMETIC_PCH)
+    target_precompile_headers(${name} REUSE_FROM mimetic_test_support)
+  endif()
   target_link_libraries(${name} PRIVATE mimetic_test_support GTest::gtest_main mimetic_warnings)
   set(skipped "\\[  SKIPPED \\]")
   set(whole "")
-  foreach(suite IN LISTS arg_WHOLE_SUITES)
+  foreach(suite IN LISTS arg_WHOLE_SUITES arg_SLOW_SUITES)
+    set(labels ${label})
+    if(suite IN_LIST arg_SLOW_SUITES)
+      list(APPEND labels slow)
+    endif()
     add_test(NAME ${suite} COMMAND ${name} --gtest_filter=${suite}.*)
-    set_tests_properties(${suite} PROPERTIES LABELS ${label} SKIP_REGULAR_EXPRESSION "${skipped}")
+    set_tests_properties(${suite} PROPERTIES LABELS "${labels}" SKIP_REGULAR_EXPRESSION "${skipped}")
     list(APPEND whole "${suite}.*")
   endforeach()
-  set(filter "")
+  set(rest "")
   if(whole)
     list(JOIN whole ":" patterns)
-    set(filter TEST_FILTER "-${patterns}")
+    set(rest "-${patterns}")
   endif()
-  gtest_discover_tests(${name} ${filter} PROPERTIES LABELS ${label}
-    SKIP_REGULAR_EXPRESSION "${skipped}" DISCOVERY_TIMEOUT 60)
+  if(MIMETIC_TEST_SHARDS GREATER 0)
+    math(EXPR last "${MIMETIC_TEST_SHARDS} - 1")
+    foreach(shard RANGE ${last})
+      set(test ${name}.shard${shard})
+      if(rest)
+        add_test(NAME ${test} COMMAND ${name} --gtest_filter=${rest})
+      else()
+        add_test(NAME ${test} COMMAND ${name})
+      endif()
+      # No SKIP_REGULAR_EXPRESSION: one skipped test would mark the whole shard skipped.
+      set_tests_properties(${test} PROPERTIES LABELS ${label} ENVIRONMENT
+        "GTEST_TOTAL_SHARDS=${MIMETIC_TEST_SHARDS};GTEST_SHARD_INDEX=${shard}")
+    endforeach()
+  else()
+    set(filter "")
+    if(rest)
+      set(filter TEST_FILTER "${rest}")
+    endif()
+    gtest_discover_tests(${name} ${filter} PROPERTIES LABELS ${label}
+      SKIP_REGULAR_EXPRESSION "${skipped}" DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 mimetic_add_test(test_control unit
@@ -100,7 +139,7 @@ mimetic_add_test(test_hmm unit
   learning/test_hmm_extension.cpp
   learning/test_discrete_hmm.cpp
   learning/test_model_file.cpp
-  WHOLE_SUITES HmmSynthetic
+  SLOW_SUITES HmmSynthetic
 )
 target_link_libraries(test_hmm PRIVATE mimetic::learning)
 mimetic_add_test(test_realdata_mocap realdata
@@ -133,6 +172,7 @@ target_compile_definitions(test_tools PRIVATE MIMETIC_TOOL="$<TARGET_FILE:mimeti
 add_dependencies(test_tools mimetic)
 mimetic_add_test(test_realdata_imitation realdata
   learning/test_realdata_imitation.cpp
+  SLOW_SUITES Clips/RealImitation
 )
 target_link_libraries(test_realdata_imitation PRIVATE mimetic::learning)
 mimetic_add_test(test_contact unit
@@ -153,6 +193,7 @@ target_link_libraries(test_interaction PRIVATE mimetic::learning)
 target_link_libraries(test_contact PRIVATE mimetic::learning)
 mimetic_add_test(test_realdata_hmm realdata
   learning/test_realdata_hmm.cpp
+  SLOW_SUITES RealdataHmm
 )
 target_link_libraries(test_realdata_hmm PRIVATE mimetic::learning)
 mimetic_add_test(test_realdata_robots realdata

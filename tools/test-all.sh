@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Builds mimetic and runs every test, from a fresh Debian 12 machine: installs the
 # dependencies, builds the `dev` preset (warnings as errors) and the `asan` preset
-# (AddressSanitizer + UBSan), runs all ctest labels (unit, realdata, hil, integration) in dev and
-# all but integration in asan, and checks formatting and clang-tidy. Exit status 0 means
-# everything passed.
+# (AddressSanitizer + UBSan), runs all ctest labels (unit, realdata, hil, integration, slow,
+# package) in dev and all but integration, slow and package in asan, and checks formatting and
+# clang-tidy. Exit status 0 means everything passed.
 #
 # On two cores the tests leave CPU idle (the HIL suite steps a user-mode Linux in lock-step, the
 # daemon session runs in real time, the package tests wait on dpkg), so the next compute-bound
@@ -68,10 +68,12 @@ run_tests dev
 stage "build (asan), started beside the dev tests"
 finish asan_build
 
-# The `integration` label (whole-daemon sessions) runs in the dev build only: under ASan a
-# session takes minutes and the tick's memory and locking are checked by test_fw_loop there.
+# Three labels run in the dev build only: `integration` (whole-daemon sessions: under ASan a
+# session takes minutes, and the tick's memory and locking are checked by test_fw_loop there),
+# `slow` (long statistical runs whose code the shorter tests exercise) and `package` (dpkg and
+# systemd on the package, nothing for a sanitizer to see).
 background tidy cmake --build build/dev --target tidy
-run_tests asan -LE integration
+run_tests asan -LE "integration|slow|package"
 stage "style"
 cmake --build build/dev --target format-check
 stage "clang-tidy, started beside the asan tests"

@@ -7,6 +7,7 @@ add_library(mimetic_model_loader
   src/robot_loader.cpp
 )
 add_library(mimetic::model_loader ALIAS mimetic_model_loader)
+mimetic_precompile(mimetic_model_loader <Eigen/Dense> <yaml-cpp/yaml.h>)
 target_include_directories(mimetic_model_loader PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mimetic_model_loader
   PUBLIC mimetic::control yaml-cpp

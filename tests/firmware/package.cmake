@@ -32,4 +32,4 @@ set_tests_properties(package.deb_install package.deb_upgrade_keeps_config_and_mo
 
 set_tests_properties(package.unit_verify package.deb_build package.deb_install
   package.deb_upgrade_keeps_config_and_models package.deb_purge_keeps_models PROPERTIES
-  LABELS unit TIMEOUT 60 ENVIRONMENT "${_pkg_env}")
+  LABELS "unit;package" TIMEOUT 60 ENVIRONMENT "${_pkg_env}")

@@ -26,6 +26,7 @@
 #include <Eigen/Dense>
 #include <atomic>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <shared_mutex>
@@ -38,6 +39,7 @@
 #include "lock_counter.hpp"
 #include "mimetic/firmware/daemon/daemon_config.hpp"
 #include "mimetic/firmware/daemon/damping_worker.hpp"
+#include "mimetic/firmware/daemon/demonstration_recorder.hpp"
 #include "mimetic/firmware/daemon/firmware_loop.hpp"
 #include "mimetic/firmware/daemon/session.hpp"
 #include "mimetic/firmware/daemon/simulation.hpp"
@@ -47,6 +49,7 @@
 #include "mimetic/hal/udp_socket.hpp"
 #include "mimetic/learning/contact/high_five.hpp"
 #include "mimetic/learning/interaction/paper_interactions.hpp"
+#include "mimetic/learning/mocap/c3d.hpp"
 #include "mimetic/learning/mocap/synthetic_human.hpp"
 #include "paths.hpp"
 #include "robots.hpp"
@@ -225,16 +228,17 @@ class MeasuredChannel final : public hal::can::CanChannel {
   SimulatorShare& share_;
 };
 
-// A synthetic person performing the right hand high five where the robot's primitive was
+// A synthetic person performing a motion (the right hand high five) where the robot's primitive was
 // learned (references.primitives[label].partnerPlace), as SimulatedPartner does but driven from
 // the test's thread: standing at rest until reach(), then playing the clip in step with the
 // robot's primitive (partnerTimeShift), each frame sent over UDP to the loop's receiver with the
 // virtual clock's time as capture time, and the palms handed to the plant as contact bodies.
 class SyntheticPartner {
  public:
-  SyntheticPartner(const mocap::MarkerSet& set, const PrimitiveReference& ref, std::uint16_t port)
+  SyntheticPartner(const mocap::MarkerSet& set, const PrimitiveReference& ref, Motion motion,
+                   std::uint16_t port)
       : set_(set), ref_(ref), socket_("127.0.0.1", 0) {
-    mocap::SynthesisOptions o = mocap::randomSubject(Motion::RightHandHighFive, 7);
+    mocap::SynthesisOptions o = mocap::randomSubject(motion, 7);
     o.variation.labelSwapProbability = 0.0;
     o.variation.occlusionRate = 0.0;
     o.variation.placement = Pose();
@@ -246,6 +250,10 @@ class SyntheticPartner {
   }
 
   void reach(std::int64_t nowNs) { reachNs_ = nowNs; }
+  /// The clip's length [s] (from reach()).
+  double duration() const { return clip_.durationSeconds() - ref_.partnerTimeShift; }
+  /// Where marker `id` of the newest frame was sent (lab frame).
+  const Eigen::Vector3d& sent(int id) const { return pos_[static_cast<std::size_t>(id)]; }
 
   /// One frame at capture time `nowNs`; false if the socket refused it.
   bool send(std::int64_t nowNs, SimulatedRobot& world) {
@@ -324,104 +332,226 @@ std::string describeLog(const sv::TransitionLog& log) {
   return out;
 }
 
+// The --sim stack as runDaemon builds it (configure time: allocates, may throw), booted on
+// simulated time, with the tick's guards around chunks of ticks (run()).
+class SimStack {
+ public:
+  explicit SimStack(Motion partnerMotion, const std::string& demonstrations = "")
+      : config_(loadDaemonConfig(test::source("config/mimeticd.yaml"))),
+        robot_(test::defaultRobot()),
+        can_(hal::bus::loadCanConfig(config_.can, &robot_)),
+        markers_(mocap::loadMarkerSet(config_.markers)),
+        references_(buildPrimitiveReferences(robot_, markers_, referenceOptions())) {
+    sim_ = std::make_unique<SimulatedRobot>(can_, robot_);
+    const hal::ChannelFactory simChannels = sim_->masterChannels();
+    io_ = std::make_unique<hal::RobotIo>(
+        can_,
+        [this, simChannels](const hal::bus::BusSpec& b) -> std::unique_ptr<hal::can::CanChannel> {
+          return std::make_unique<MeasuredChannel>(simChannels(b), share_);
+        });
+    // The boot on simulated time: the plant steps whenever the master waits.
+    std::uint64_t bootNs = 1'000'000'000;
+    hal::canopen::BootClock bootClock;
+    bootClock.now = [&] { return bootNs; };
+    bootClock.idle = [&] {
+      bootNs += 100'000;
+      sim_->plant().poll(bootNs);
+    };
+    io_->configure(bootClock);
+    share_ = SimulatorShare{};  // the boot's bus traffic is configure time, not the tick's
+
+    hal::MocapReceiverConfig mc;
+    mc.bindAddress = "127.0.0.1";
+    mc.port = 0;
+    mc.allowedSources = config_.mocap.allowedSources;
+    mc.limits.markerIds = static_cast<std::uint16_t>(markers_.markers.size());
+    mocap_ = std::make_unique<hal::MocapReceiver>(mc);
+
+    x_ = std::make_unique<Exchanges>();
+    LoopParts parts{robot_,
+                    markers_,
+                    references_,
+                    *io_,
+                    mocap_.get(),
+                    x_->toSymbolic,
+                    x_->decisions,
+                    x_->dampingRequests,
+                    x_->dampingResults,
+                    x_->requests,
+                    x_->telemetry,
+                    x_->blackBox,
+                    &x_->telemetryMirror,
+                    demonstrations.empty() ? nullptr : &x_->toRecorder};
+    loop_ = std::make_unique<FirmwareLoop>(parts, loopOptionsOf(config_));
+    world_ = std::make_unique<MeasuredWorld>(*sim_, share_);
+    loop_->setPrimitivesReady(true);
+    loop_->setWorld(world_.get());
+    loop_->bootDone(true);
+    damping_ = std::make_unique<DampingWorker>(loop_->markerController(), x_->dampingRequests,
+                                               x_->dampingResults, config_.damping.periodMs * 1e-3);
+    if (!demonstrations.empty()) {
+      DemonstrationRecorderOptions ro;
+      ro.directory = demonstrations;
+      recorder_ = std::make_unique<DemonstrationRecorder>(markers_, x_->toRecorder, ro);
+    }
+    rt::RtSetup setup;
+    setup.periodNs = static_cast<std::int64_t>(config_.loop.periodMs * 1e6);
+    setup.overrunFaultAfter = config_.loop.overrunFaultAfter;
+    thread_ = std::make_unique<rt::PeriodicThread>(*loop_, setup);
+    clock_ = std::make_unique<rt::VirtualClock>(static_cast<std::int64_t>(bootNs));
+    const int label = interaction::motionLabel(partnerMotion);
+    partner_ = std::make_unique<SyntheticPartner>(
+        markers_, references_.primitives[static_cast<std::size_t>(std::max(label, 0))],
+        partnerMotion, mocap_->port());
+  }
+
+  /// The other threads' turn (outside the guards): the partner's frame, the damping design
+  /// every 50 ms, the recorder.
+  void others(int chunk) {
+    sent_ += partner_->send(clock_->nowNs(), *sim_) ? 1 : 0;
+    const int designEvery = std::max(1, static_cast<int>(config_.damping.periodMs / 10.0));
+    if (chunk % designEvery == 0) damping_->designOnce();
+    if (recorder_) recorder_->drain();
+  }
+
+  /// One chunk of ticks inside an AllocGuard and a LockGuardCounter.
+  void run(int chunk) {
+    std::uint64_t ran = 0, chunkAllocations = 0, chunkLocks = 0;
+    LockCounts chunkKinds;
+    const SimulatorShare before = share_;
+    {
+      AllocGuard allocGuard;
+      LockGuardCounter lockGuard;
+      ran = thread_->runSynchronously(kChunkTicks, *clock_);
+      chunkAllocations = allocGuard.allocations();
+      chunkKinds = lockGuard.counts();
+      chunkLocks = chunkKinds.total();
+      // Where the firmware's own first lock or allocation was (the calls are kept in a ring).
+      const std::uint64_t ownLocks = chunkLocks - (share_.worldLocks - before.worldLocks) -
+                                     (share_.busLocks - before.busLocks);
+      const std::uint64_t ownAllocations = chunkAllocations -
+                                           (share_.worldAllocations - before.worldAllocations) -
+                                           (share_.busAllocations - before.busAllocations);
+      if ((ownLocks > 0 || ownAllocations > 0) && firstOwn_.empty()) {
+        firstOwn_ = "first in chunk " + std::to_string(chunk) + " (state " +
+                    sv::toString(loop_->supervisor().state()) + "), " +
+                    std::to_string(ownAllocations) + " allocations, " + std::to_string(ownLocks) +
+                    " lock calls; the last lock calls:\n" + lockGuard.describe();
+      }
+    }
+    ticks_ += ran;
+    allocations_ += chunkAllocations;
+    locks_ += chunkLocks;
+    for (std::size_t k = 0; k < test::kLockKindCount; ++k)
+      lockKinds_.byKind[k] += chunkKinds.byKind[k];
+    ASSERT_EQ(ran, kChunkTicks);
+  }
+
+  /// The simulated operator: `arm`, then `mode ...`.
+  bool requestMode(sv::EventType e) {
+    OperatorRequest r;
+    r.kind = OperatorRequest::Kind::Mode;
+    r.modeEvent = e;
+    r.armed = true;
+    return x_->requests.tryPush(r);
+  }
+  bool request(OperatorRequest::Kind kind) {
+    OperatorRequest r;
+    r.kind = kind;
+    r.armed = true;
+    return x_->requests.tryPush(r);
+  }
+
+  /// Prints what the tick did and checks the firmware's own share: no allocation, no lock
+  /// (on the robot the plant is hardware and the bus is SocketCAN, a system call without
+  /// user-space locks).
+  void expectRealTimeSafe() const {
+    std::printf("%llu ticks (%.1f s of loop time), %llu mocap frames sent, %llu accepted\n",
+                static_cast<unsigned long long>(ticks_), static_cast<double>(ticks_) * 2e-3,
+                static_cast<unsigned long long>(sent_),
+                static_cast<unsigned long long>(mocap_->stats().accepted));
+    std::printf(
+        "in the tick: %llu allocations, %llu lock calls; of which the simulated world "
+        "(plant) %llu / %llu, the in-process CAN bus %llu / %llu\n",
+        static_cast<unsigned long long>(allocations_), static_cast<unsigned long long>(locks_),
+        static_cast<unsigned long long>(share_.worldAllocations),
+        static_cast<unsigned long long>(share_.worldLocks),
+        static_cast<unsigned long long>(share_.busAllocations),
+        static_cast<unsigned long long>(share_.busLocks));
+    for (std::size_t k = 0; k < test::kLockKindCount; ++k) {
+      if (lockKinds_.byKind[k] > 0) {
+        std::printf("  %s: %llu\n", test::toString(static_cast<LockKind>(k)),
+                    static_cast<unsigned long long>(lockKinds_.byKind[k]));
+      }
+    }
+    const std::uint64_t simAllocations = share_.worldAllocations + share_.busAllocations;
+    const std::uint64_t simLocks = share_.worldLocks + share_.busLocks;
+    ASSERT_GE(allocations_, simAllocations);
+    ASSERT_GE(locks_, simLocks);
+    EXPECT_EQ(allocations_ - simAllocations, 0U) << "allocations by the firmware in its tick\n"
+                                                 << firstOwn_;
+    EXPECT_EQ(locks_ - simLocks, 0U) << "lock calls by the firmware in its tick\n" << firstOwn_;
+  }
+
+  static constexpr std::uint64_t kChunkTicks = 5;  // 10 ms: the stream's 100 Hz
+
+  const RobotModel& robot() const { return robot_; }
+  const mocap::MarkerSet& markers() const { return markers_; }
+  const PrimitiveReferences& references() const { return references_; }
+  FirmwareLoop& loop() { return *loop_; }
+  Exchanges& exchanges() { return *x_; }
+  SyntheticPartner& partner() { return *partner_; }
+  DemonstrationRecorder* recorder() { return recorder_.get(); }
+  std::int64_t nowNs() const { return clock_->nowNs(); }
+
+ private:
+  static PrimitiveReferenceOptions referenceOptions() {
+    PrimitiveReferenceOptions o;
+    o.contact.control = contactMarkerControl();
+    return o;
+  }
+
+  DaemonConfig config_;
+  const RobotModel& robot_;
+  hal::bus::CanConfig can_;
+  mocap::MarkerSet markers_;
+  PrimitiveReferences references_;
+  SimulatorShare share_;
+  std::unique_ptr<SimulatedRobot> sim_;
+  std::unique_ptr<hal::RobotIo> io_;
+  std::unique_ptr<hal::MocapReceiver> mocap_;
+  std::unique_ptr<Exchanges> x_;
+  std::unique_ptr<FirmwareLoop> loop_;
+  std::unique_ptr<MeasuredWorld> world_;
+  std::unique_ptr<DampingWorker> damping_;
+  std::unique_ptr<DemonstrationRecorder> recorder_;
+  std::unique_ptr<rt::PeriodicThread> thread_;
+  std::unique_ptr<rt::VirtualClock> clock_;
+  std::unique_ptr<SyntheticPartner> partner_;
+  std::uint64_t ticks_ = 0, allocations_ = 0, locks_ = 0, sent_ = 0;
+  LockCounts lockKinds_;
+  std::string firstOwn_;  // the first chunk where the firmware itself allocated or locked
+};
+
 TEST(FirmwareLoopTick, AllocatesNothingAndTakesNoLockThroughAnInteraction) {
-  // ---- configure, as runDaemon --sim (allocates, may throw) ----
-  const DaemonConfig config = loadDaemonConfig(test::source("config/mimeticd.yaml"));
-  const RobotModel& robot = test::defaultRobot();
-  const hal::bus::CanConfig can = hal::bus::loadCanConfig(config.can, &robot);
-  const mocap::MarkerSet markers = mocap::loadMarkerSet(config.markers);
-  PrimitiveReferenceOptions refOptions;
-  refOptions.contact.control = contactMarkerControl();
-  const PrimitiveReferences references = buildPrimitiveReferences(robot, markers, refOptions);
+  SimStack stack(Motion::RightHandHighFive);
+  FirmwareLoop& loop = stack.loop();
   const int label = interaction::motionLabel(Motion::RightHandHighFive);
   ASSERT_GT(label, 0);
-  ASSERT_LT(label, static_cast<int>(references.primitives.size()));
-
-  SimulatorShare share;
-  auto sim = std::make_unique<SimulatedRobot>(can, robot);
-  const hal::ChannelFactory simChannels = sim->masterChannels();
-  hal::RobotIo io(can, [&](const hal::bus::BusSpec& b) -> std::unique_ptr<hal::can::CanChannel> {
-    return std::make_unique<MeasuredChannel>(simChannels(b), share);
-  });
-  // The boot on simulated time: the plant steps whenever the master waits.
-  std::uint64_t bootNs = 1'000'000'000;
-  hal::canopen::BootClock bootClock;
-  bootClock.now = [&] { return bootNs; };
-  bootClock.idle = [&] {
-    bootNs += 100'000;
-    sim->plant().poll(bootNs);
-  };
-  io.configure(bootClock);
-  share = SimulatorShare{};  // the boot's bus traffic is configure time, not the tick's
-
-  hal::MocapReceiverConfig mc;
-  mc.bindAddress = "127.0.0.1";
-  mc.port = 0;
-  mc.allowedSources = config.mocap.allowedSources;
-  mc.limits.markerIds = static_cast<std::uint16_t>(markers.markers.size());
-  hal::MocapReceiver mocap(mc);
-
-  auto toSymbolic = std::make_unique<MocapRing>();
-  auto decisions = std::make_unique<rt::LatestValue<Decision>>();
-  auto dampingRequests = std::make_unique<rt::LatestValue<DampingRequest>>();
-  auto dampingResults = std::make_unique<rt::LatestValue<DampingResult>>();
-  auto requests = std::make_unique<RequestRing>();
-  auto telemetry = std::make_unique<rt::LatestValue<Telemetry>>();
-  auto blackBox = std::make_unique<LoopBlackBox>();
-  auto telemetryMirror = std::make_unique<rt::LatestValue<Telemetry>>();
-  LoopParts parts{robot,
-                  markers,
-                  references,
-                  io,
-                  &mocap,
-                  *toSymbolic,
-                  *decisions,
-                  *dampingRequests,
-                  *dampingResults,
-                  *requests,
-                  *telemetry,
-                  *blackBox,
-                  telemetryMirror.get()};
-  FirmwareLoop loop(parts, loopOptionsOf(config));
-  MeasuredWorld world(*sim, share);
-  loop.setPrimitivesReady(true);
-  loop.setWorld(&world);
-  loop.bootDone(true);
-  DampingWorker damping(loop.markerController(), *dampingRequests, *dampingResults,
-                        config.damping.periodMs * 1e-3);
-
-  rt::RtSetup setup;
-  setup.periodNs = static_cast<std::int64_t>(config.loop.periodMs * 1e6);
-  setup.overrunFaultAfter = config.loop.overrunFaultAfter;
-  rt::PeriodicThread thread(loop, setup);
-  rt::VirtualClock clock(static_cast<std::int64_t>(bootNs));
-  SyntheticPartner partner(markers, references.primitives[static_cast<std::size_t>(label)],
-                           mocap.port());
+  ASSERT_LT(label, static_cast<int>(stack.references().primitives.size()));
 
   // ---- run: chunks of one mocap period, the guards around each ----
-  constexpr std::uint64_t kChunkTicks = 5;  // 10 ms: the stream's 100 Hz
-  constexpr int kMaxChunks = 2000;          // 20 s of loop time
-  const int designEvery = std::max(1, static_cast<int>(config.damping.periodMs / 10.0));
-  std::uint64_t ticks = 0, allocations = 0, locks = 0, sent = 0;
-  LockCounts lockKinds;
-  std::string firstOwn;  // the first chunk where the firmware itself allocated or locked
+  constexpr int kMaxChunks = 2000;  // 20 s of loop time
   bool asked = false, decided = false, played = false;
   int settleChunks = -1;  // after the primitive: 1.5 s back to home, then stop
   Telemetry t;
   std::uint64_t telemetrySeq = 0;
   for (int chunk = 0; chunk < kMaxChunks && settleChunks != 0; ++chunk) {
-    // The other threads' turn, outside the guards.
-    const std::int64_t now = clock.nowNs();
-    sent += partner.send(now, *sim) ? 1 : 0;
-    if (chunk % designEvery == 0) damping.designOnce();
+    stack.others(chunk);
+    const std::int64_t now = stack.nowNs();
     const sv::State state = loop.supervisor().state();
-    if (!asked && state == sv::State::Idle) {
-      OperatorRequest r;  // the simulated operator: arm, then `mode interaction`
-      r.kind = OperatorRequest::Kind::Mode;
-      r.modeEvent = sv::EventType::RequestInteraction;
-      r.armed = true;
-      asked = requests->tryPush(r);
-    }
+    if (!asked && state == sv::State::Idle)
+      asked = stack.requestMode(sv::EventType::RequestInteraction);
     if (!decided && state == sv::State::Interaction) {
       Decision d;  // the symbolic layer: answer with the right hand high five
       d.kind = Decision::Kind::Act;
@@ -429,68 +559,20 @@ TEST(FirmwareLoopTick, AllocatesNothingAndTakesNoLockThroughAnInteraction) {
       d.decisionId = 1;
       d.decidedAtNs = now;
       d.partnerStartNs = now;
-      decisions->publish(d);
-      partner.reach(now);
+      stack.exchanges().decisions.publish(d);
+      stack.partner().reach(now);
       decided = true;
     }
-    if (telemetryMirror->readLatest(t, telemetrySeq)) {
+    if (stack.exchanges().telemetryMirror.readLatest(t, telemetrySeq)) {
       if (t.playing >= 0) played = true;
       if (played && t.playing < 0 && settleChunks < 0) settleChunks = 150;
     }
     if (settleChunks > 0) --settleChunks;
-
-    std::uint64_t ran = 0, chunkAllocations = 0, chunkLocks = 0;
-    LockCounts chunkKinds;
-    const SimulatorShare before = share;
-    {
-      AllocGuard allocGuard;
-      LockGuardCounter lockGuard;
-      ran = thread.runSynchronously(kChunkTicks, clock);
-      chunkAllocations = allocGuard.allocations();
-      chunkKinds = lockGuard.counts();
-      chunkLocks = chunkKinds.total();
-      // Where the firmware's own first lock or allocation was (the calls are kept in a ring).
-      const std::uint64_t ownLocks =
-          chunkLocks - (share.worldLocks - before.worldLocks) - (share.busLocks - before.busLocks);
-      const std::uint64_t ownAllocations = chunkAllocations -
-                                           (share.worldAllocations - before.worldAllocations) -
-                                           (share.busAllocations - before.busAllocations);
-      if ((ownLocks > 0 || ownAllocations > 0) && firstOwn.empty()) {
-        firstOwn = "first in chunk " + std::to_string(chunk) + " (state " +
-                   sv::toString(loop.supervisor().state()) + "), " +
-                   std::to_string(ownAllocations) + " allocations, " + std::to_string(ownLocks) +
-                   " lock calls; the last lock calls:\n" + lockGuard.describe();
-      }
-    }
-    ticks += ran;
-    allocations += chunkAllocations;
-    locks += chunkLocks;
-    for (std::size_t k = 0; k < test::kLockKindCount; ++k) {
-      lockKinds.byKind[k] += chunkKinds.byKind[k];
-    }
-    ASSERT_EQ(ran, kChunkTicks);
+    stack.run(chunk);
   }
 
   const sv::TransitionLog& log = loop.supervisor().log();
   const std::string transitions = describeLog(log);
-  std::printf("%llu ticks (%.1f s of loop time), %llu mocap frames sent, %llu accepted\n",
-              static_cast<unsigned long long>(ticks), static_cast<double>(ticks) * 2e-3,
-              static_cast<unsigned long long>(sent),
-              static_cast<unsigned long long>(mocap.stats().accepted));
-  std::printf(
-      "in the tick: %llu allocations, %llu lock calls; of which the simulated world "
-      "(plant) %llu / %llu, the in-process CAN bus %llu / %llu\n",
-      static_cast<unsigned long long>(allocations), static_cast<unsigned long long>(locks),
-      static_cast<unsigned long long>(share.worldAllocations),
-      static_cast<unsigned long long>(share.worldLocks),
-      static_cast<unsigned long long>(share.busAllocations),
-      static_cast<unsigned long long>(share.busLocks));
-  for (std::size_t k = 0; k < test::kLockKindCount; ++k) {
-    if (lockKinds.byKind[k] > 0) {
-      std::printf("  %s: %llu\n", test::toString(static_cast<LockKind>(k)),
-                  static_cast<unsigned long long>(lockKinds.byKind[k]));
-    }
-  }
   for (const PerformedPrimitive& p : loop.performed()) {
     std::printf(
         "performed %s: contact %d, peak force %.1f N, closest palm %.3f m\n",
@@ -500,15 +582,7 @@ TEST(FirmwareLoopTick, AllocatesNothingAndTakesNoLockThroughAnInteraction) {
   }
   std::printf("%s", transitions.c_str());
 
-  // The firmware's own share of the tick: everything but the simulator's (on the robot the
-  // plant is hardware and the bus is SocketCAN, a system call without user-space locks).
-  const std::uint64_t simAllocations = share.worldAllocations + share.busAllocations;
-  const std::uint64_t simLocks = share.worldLocks + share.busLocks;
-  ASSERT_GE(allocations, simAllocations);
-  ASSERT_GE(locks, simLocks);
-  EXPECT_EQ(allocations - simAllocations, 0U) << "allocations by the firmware in its tick\n"
-                                              << firstOwn;
-  EXPECT_EQ(locks - simLocks, 0U) << "lock calls by the firmware in its tick\n" << firstOwn;
+  stack.expectRealTimeSafe();
   EXPECT_TRUE(entered(log, sv::State::Interaction)) << transitions;
   ASSERT_EQ(loop.performed().size(), 1U) << transitions;
   EXPECT_EQ(loop.performed().front().robotLabel, label);
@@ -520,6 +594,106 @@ TEST(FirmwareLoopTick, AllocatesNothingAndTakesNoLockThroughAnInteraction) {
     EXPECT_FALSE(entered(log, s)) << sv::toString(s) << "\n" << transitions;
   }
   EXPECT_EQ(loop.supervisor().state(), sv::State::Interaction) << transitions;
+}
+
+// Teaching (sec. 4.3, learning by imitation): the robot imitates the person's live markers,
+// mapped onto it, and what the operator records between `record start` and `record stop` is
+// saved as a C3D demonstration; the tick stays free of allocations and locks throughout.
+TEST(FirmwareLoopTick, TeachingImitatesThePersonAndRecordsADemonstration) {
+  const std::filesystem::path dir =
+      std::filesystem::path(test::writeScratch("teaching/.keep", "")).parent_path();
+  std::filesystem::remove(dir / ".keep");
+  SimStack stack(Motion::RightHandHighFive, dir.string());
+  FirmwareLoop& loop = stack.loop();
+  const RobotModel& robot = stack.robot();
+  const auto robotMarker = [&](const char* name) {
+    for (std::size_t i = 0; i < robot.markers.size(); ++i)
+      if (robot.markers[i].name == name) return static_cast<Eigen::Index>(i);
+    return Eigen::Index{-1};
+  };
+  const Eigen::Index rightHand = robotMarker("r_hand"), leftHand = robotMarker("l_hand");
+  ASSERT_GE(rightHand, 0);
+  ASSERT_GE(leftHand, 0);
+  KinematicsData kin(robot);
+  const auto handHeights = [&] {
+    const MarkerControlState& m = loop.markerController().state();
+    forwardKinematics(robot, kin, m.base, m.q);
+    computeMarkerPositions(robot, kin);
+    return std::array<double, 2>{kin.markerPosition(2, rightHand), kin.markerPosition(2, leftHand)};
+  };
+
+  constexpr int kMaxChunks = 2500;
+  bool asked = false, haveHome = false, recording = false, stopped = false, idle = false;
+  int endChunks = -1;
+  std::int64_t recordStartNs = 0;
+  std::array<double, 2> home{}, highest{-1e9, -1e9};
+  Telemetry t;
+  std::uint64_t telemetrySeq = 0;
+  for (int chunk = 0; chunk < kMaxChunks && endChunks != 0; ++chunk) {
+    stack.others(chunk);
+    const std::int64_t now = stack.nowNs();
+    const sv::State state = loop.supervisor().state();
+    stack.exchanges().telemetryMirror.readLatest(t, telemetrySeq);
+    if (!asked && state == sv::State::Idle)
+      asked = stack.requestMode(sv::EventType::RequestTeaching);
+    if (state == sv::State::Teaching && !haveHome) {
+      home = handHeights();  // the posture Teaching starts from, before the person's map
+      haveHome = true;
+    }
+    if (state == sv::State::Teaching && t.imitating) {
+      const std::array<double, 2> h = handHeights();
+      for (int k = 0; k < 2; ++k)
+        highest[static_cast<std::size_t>(k)] =
+            std::max(highest[static_cast<std::size_t>(k)], h[static_cast<std::size_t>(k)]);
+      if (!recording) {
+        recording = stack.request(OperatorRequest::Kind::RecordStart);
+        stack.partner().reach(now);
+        recordStartNs = now;
+      } else if (!stopped && static_cast<double>(now - recordStartNs) * 1e-9 >
+                                 stack.partner().duration() + 0.2) {
+        stopped = stack.request(OperatorRequest::Kind::RecordStop);
+      } else if (stopped && !t.recording && !idle) {
+        idle = stack.requestMode(sv::EventType::RequestIdle);
+      }
+    }
+    if (idle && state == sv::State::Idle && endChunks < 0) endChunks = 20;
+    if (endChunks > 0) --endChunks;
+    stack.run(chunk);
+  }
+  stack.recorder()->drain();
+
+  const std::string transitions = describeLog(loop.supervisor().log());
+  std::printf("%s", transitions.c_str());
+  std::printf("hand heights: home right %.3f left %.3f m, highest while imitating %.3f %.3f m\n",
+              home[0], home[1], highest[0], highest[1]);
+  stack.expectRealTimeSafe();
+  EXPECT_TRUE(entered(loop.supervisor().log(), sv::State::Teaching)) << transitions;
+  ASSERT_TRUE(recording && stopped && idle) << transitions;
+  EXPECT_EQ(endChunks, 0) << "the run ended before the robot was back in Idle";
+  // The person raises the right hand for the high five: so does the robot; the left stays down.
+  EXPECT_GT(highest[0] - home[0], 0.25);
+  EXPECT_LT(highest[1] - home[1], 0.15);
+  for (sv::State s : {sv::State::SafeStop, sv::State::Stopping, sv::State::Fault}) {
+    EXPECT_FALSE(entered(loop.supervisor().log(), s)) << sv::toString(s) << "\n" << transitions;
+  }
+
+  // The demonstration: every frame handed over, at the stream's rate, the person's hand raised.
+  const RecorderStatus r = stack.recorder()->status();
+  EXPECT_EQ(r.saved, 1U) << r.error.data();
+  EXPECT_EQ(t.recorderDrops, 0U);
+  const mocap::MarkerSequence seq = mocap::readC3d((dir / "demonstration-0001.c3d").string());
+  EXPECT_EQ(static_cast<std::uint64_t>(seq.frameCount()), t.recordedFrames);
+  EXPECT_GT(seq.frameCount(), 100);
+  EXPECT_DOUBLE_EQ(seq.rateHz, 100.0);
+  const int hand = seq.labelIndex("r_hand");
+  ASSERT_GE(hand, 0);
+  double low = 1e9, high = -1e9;
+  for (int f = 0; f < seq.frameCount(); ++f) {
+    if (!seq.isVisible(f, hand)) continue;
+    low = std::min(low, seq.position(f, hand).z());
+    high = std::max(high, seq.position(f, hand).z());
+  }
+  EXPECT_GT(high - low, 0.3) << "the recorded right hand did not rise";
 }
 
 }  // namespace

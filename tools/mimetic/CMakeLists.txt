@@ -11,4 +11,5 @@ add_executable(mimetic
 )
 target_link_libraries(mimetic PRIVATE mimetic::firmware mimetic::model_loader mimetic::control mimetic::learning mimetic::hal CLI11::CLI11
   mimetic_warnings)
+mimetic_precompile(mimetic <Eigen/Dense> <CLI/CLI.hpp>)
 target_compile_definitions(mimetic PRIVATE MIMETIC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

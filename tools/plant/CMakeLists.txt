@@ -14,6 +14,7 @@ add_library(mimetic_plant STATIC
   src/hand_contact.cpp
 )
 add_library(mimetic::plant ALIAS mimetic_plant)
+mimetic_precompile(mimetic_plant <Eigen/Dense>)
 target_include_directories(mimetic_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mimetic_plant PUBLIC mimetic::hal mimetic::control PRIVATE mimetic_warnings)
 

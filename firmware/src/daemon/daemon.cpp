@@ -111,6 +111,10 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
     return std::string(supervisor::toString(static_cast<supervisor::State>(s)));
   };
   rt::BlackBoxWriter<LoopRecord, kBlackBoxRecords> blackBoxWriter(*blackBox, bbo, formatRecord);
+  DemonstrationRecorderOptions ro;
+  ro.directory = config.recorder.demonstrations;
+  ro.maxSeconds = config.recorder.demonstrationSeconds;
+  DemonstrationRecorder recorder(markers, x->toRecorder, ro);
 
   rt::PeriodicThread thread(loop, rtSetup);
   // The shell: its own thread, a pty or the configured serial device.
@@ -120,6 +124,7 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
   for (Motion m : mocap::interactionMotions()) sc.primitives.emplace_back(mocap::motionName(m));
   sc.interactions = interactions.names();
   sc.gains = config.gains;
+  sc.recorder = &recorder;
   sc.loopReport = [&] {
     return "ticks " + std::to_string(thread.ticksCompleted()) +
            " (histograms are reported when the session ends)\n";
@@ -149,6 +154,7 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
 
   damping.start();
   symbolic.start();
+  recorder.start();
   const rt::SetupReport threadReport = thread.start();
   if (!threadReport.allSucceeded()) say("loop thread: %s", threadReport.describe().c_str());
   std::unique_ptr<SimulatedPartner> partner;
@@ -192,6 +198,7 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
   if (partner) partner->stop();
   symbolic.stop();
   damping.stop();
+  recorder.stop();  // saves a demonstration still being recorded
   shellRunning = false;
   shellThread.join();
   blackBoxWriter.serviceOnce();

@@ -217,6 +217,10 @@ void declare(V& v, C& c) {
              "length of the black-box ring of state and commands");
     v.path("directory", c.recorder.directory, PathKind::kOptional,
            "where black-box dumps go; \"\" = <state_dir>/recordings");
+    v.path("demonstrations", c.recorder.demonstrations, PathKind::kOptional,
+           "where Teaching's demonstrations go; \"\" = <state_dir>/demonstrations");
+    v.number("demonstration_seconds", c.recorder.demonstrationSeconds, Range{1, 3600}, "s",
+             "longest demonstration; a longer one is cut");
   });
   v.gains("gains", c.gains, "operator-settable gains {name, unit, min, max, default}");
 }
@@ -568,6 +572,9 @@ DaemonConfig loadDaemonConfig(const std::string& path, const LoadOptions& option
   checkPairs(root, config);
   if (config.recorder.directory.empty()) {
     config.recorder.directory = (fs::path(config.stateDir) / "recordings").string();
+  }
+  if (config.recorder.demonstrations.empty()) {
+    config.recorder.demonstrations = (fs::path(config.stateDir) / "demonstrations").string();
   }
   return config;
 }

@@ -24,6 +24,20 @@ __attribute__((format(printf, 2, 3))) void line(std::string& out, const char* fm
 
 }  // namespace
 
+void DaemonShellBackend::describeRecorder(const Telemetry& t, std::string& out) {
+  const RecorderStatus r = context_.recorder->status();
+  if (t.recording) {
+    line(out, "recording a demonstration: %u frames so far (%llu dropped)", r.frames,
+         static_cast<unsigned long long>(t.recorderDrops));
+  }
+  if (r.saved > 0)
+    line(out, "demonstrations saved: %u, newest %s (%u frames)", r.saved, r.lastFile.data(),
+         r.lastFrames);
+  if (r.error[0] != '\0') line(out, "last demonstration not saved: %s", r.error.data());
+  if (r.cutFrames > 0)
+    line(out, "frames cut beyond the demonstration length limit: %u", r.cutFrames);
+}
+
 DaemonShellBackend::DaemonShellBackend(rt::LatestValue<Telemetry>& telemetry, RequestRing& requests,
                                        rt::LatestValue<Decision>*, ShellContext context)
     : telemetry_(telemetry), requests_(requests), context_(std::move(context)) {
@@ -46,6 +60,7 @@ void DaemonShellBackend::describe(shell::Topic topic, std::string& out) {
       line(out, "drives %d, mocap frames %llu (age %.1f ms), usable markers %u, overruns %llu",
            t.drives, static_cast<unsigned long long>(t.mocapFrames), t.mocapAgeMs, t.markersUsable,
            static_cast<unsigned long long>(t.overruns));
+      if (context_.recorder != nullptr) describeRecorder(t, out);
       break;
     case shell::Topic::State:
       line(out, "%s", supervisor::toString(t.state));
@@ -181,13 +196,33 @@ shell::ActionResult DaemonShellBackend::reset() {
 }
 
 shell::ActionResult DaemonShellBackend::recordStart() {
-  recording_ = true;
-  return shell::ActionResult::success("recording");
+  if (context_.recorder == nullptr)
+    return shell::ActionResult::failure("this mimeticd has no demonstration recorder");
+  const Telemetry& t = latest();
+  if (t.state != supervisor::State::Teaching) {
+    return shell::ActionResult::failure(std::string("demonstrations are recorded in Teaching, the "
+                                                    "robot is in ") +
+                                        supervisor::toString(t.state) + " (mode teaching first)");
+  }
+  if (t.recording) return shell::ActionResult::failure("already recording");
+  OperatorRequest r;
+  r.kind = OperatorRequest::Kind::RecordStart;
+  r.armed = true;
+  shell::ActionResult pushed = push(r, "recording");
+  if (!pushed.ok) return pushed;
+  return shell::ActionResult::success("recording " + context_.recorder->nextFileName());
 }
 
 shell::ActionResult DaemonShellBackend::recordStop() {
-  recording_ = false;
-  return shell::ActionResult::success("recording stopped");
+  if (context_.recorder == nullptr)
+    return shell::ActionResult::failure("this mimeticd has no demonstration recorder");
+  if (!latest().recording) return shell::ActionResult::failure("not recording");
+  OperatorRequest r;
+  r.kind = OperatorRequest::Kind::RecordStop;
+  shell::ActionResult pushed = push(r, "recording stop");
+  if (!pushed.ok) return pushed;
+  return shell::ActionResult::success("recording stopped; saving " +
+                                      context_.recorder->nextFileName() + " (see status)");
 }
 
 }  // namespace mimetic::firmware::daemon

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -83,6 +84,10 @@ FirmwareLoop::FirmwareLoop(const LoopParts& parts, const LoopOptions& options)
   }
   homing_.plan(qHome_, qHome_, velocityLimits_, options.homing);
   damping_ = contact_.markerController().damping();
+  calibrator_ = std::make_unique<RetargetingCalibrator>(parts.markers, robot, base0_, qHome_);
+  calibrator_->prepare(retargeting_);
+  humanSet_.assign(parts.markers.markers.size(),
+                   Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
 }
 
 FirmwareLoop::~FirmwareLoop() = default;
@@ -131,6 +136,15 @@ void FirmwareLoop::readMocap(std::int64_t now) noexcept {
   frameReceivedNs_ = now;
   ++framesSeen_;
   parts_.toSymbolic.tryPush(frame_);  // a full ring drops the frame: the layer is behind
+  if (recording_ && !startPending_ && parts_.toRecorder != nullptr) {
+    recorderItem_.kind = RecorderItem::Kind::Frame;
+    recorderItem_.frame = frame_;
+    if (parts_.toRecorder->tryPush(recorderItem_)) {
+      ++recordedFrames_;
+    } else {
+      ++recorderDrops_;  // the recorder thread is behind: the frame is missing from the file
+    }
+  }
   // The software safety layer: detached, mislabeled or jumping markers are excluded.
   markerVisible_.fill(false);
   for (std::uint16_t i = 0; i < frame_.count; ++i) {
@@ -210,14 +224,58 @@ void FirmwareLoop::handleRequests(std::uint64_t tick) noexcept {
         if (supervisor_.state() == State::Fault) parts_.io.clearFaults();
         handle(Event::of(EventType::Reset), tick);
         break;
+      case OperatorRequest::Kind::RecordStart:
+        // Only where the state records demonstrations (Teaching); the shell says so first.
+        if (supervisor_.commands().recordDemonstrations) setRecording(true);
+        break;
+      case OperatorRequest::Kind::RecordStop:
+        setRecording(false);
+        break;
       default:
-        break;  // gains and recording: the daemon applies them outside the loop
+        break;  // gains: the daemon applies them outside the loop
     }
     armedRequest_ = false;
   }
 }
 
+void FirmwareLoop::setRecording(bool on) noexcept {
+  if (on == recording_ || parts_.toRecorder == nullptr) return;
+  recording_ = on;
+  if (on) {
+    startPending_ = true;
+    stopPending_ = false;
+  } else if (startPending_) {
+    startPending_ = false;  // the start never reached the recorder: nothing to end
+  } else {
+    stopPending_ = true;
+  }
+  flushRecorder();
+}
+
+void FirmwareLoop::flushRecorder() noexcept {
+  if (parts_.toRecorder == nullptr) return;
+  recorderItem_.frame.count = 0;
+  if (startPending_) {
+    recorderItem_.kind = RecorderItem::Kind::Start;
+    startPending_ = !parts_.toRecorder->tryPush(recorderItem_);
+  }
+  if (stopPending_) {
+    recorderItem_.kind = RecorderItem::Kind::Stop;
+    stopPending_ = !parts_.toRecorder->tryPush(recorderItem_);
+  }
+}
+
+void FirmwareLoop::beginImitation() noexcept {
+  // The targets blend from where the robot's markers are into the person's (mapped) markers.
+  forwardKinematics(parts_.robot, kin_, contact_.equilibrium().base, contact_.commanded());
+  computeMarkerPositions(parts_.robot, kin_);
+  startMarkers_ = kin_.markerPosition;
+}
+
 void FirmwareLoop::onStateEntry(State s, std::int64_t now) noexcept {
+  // Leaving Teaching (for any state, a fault included) ends the demonstration being recorded.
+  if (!supervisor_.commands().recordDemonstrations) setRecording(false);
+  calibrated_ = false;  // Imitation and Teaching calibrate anew on their first usable frame
   switch (s) {
     case State::Configuring:
       parts_.io.clearFaults();
@@ -242,6 +300,7 @@ void FirmwareLoop::onStateEntry(State s, std::int64_t now) noexcept {
       playing_ = -1;
       settling_ = false;
       qTarget_ = qMeasured_;
+      if (s != State::Interaction) beginImitation();
       break;
     case State::Stopping:
     case State::SafeStop:
@@ -299,6 +358,62 @@ void FirmwareLoop::partnerHands(ContactInputs& in) noexcept {
   }
 }
 
+void FirmwareLoop::filterWrenches(ContactInputs& in) noexcept {
+  for (int side = 0; side < 2; ++side) {
+    const int s = sensorOfSide_[static_cast<std::size_t>(side)];
+    WristWrench& w = in.measured[static_cast<std::size_t>(side)];
+    if (s < 0) continue;
+    const hal::ft::Wrench& f = parts_.io.wrench(static_cast<std::size_t>(s));
+    // First-order low-pass (options_.ftCutoffHz): the contact loop through the drives' position
+    // loops and the sensor's cycle of delay rings at contact otherwise (a bouncing palm).
+    const double a =
+        options_.ftCutoffHz > 0.0
+            ? options_.periodS / (options_.periodS + 1.0 / (2.0 * M_PI * options_.ftCutoffHz))
+            : 1.0;
+    w.force += a * (Eigen::Vector3d(f[0], f[1], f[2]) - w.force);
+    w.torque += a * (Eigen::Vector3d(f[3], f[4], f[5]) - w.torque);
+  }
+}
+
+void FirmwareLoop::imitate(std::int64_t now) noexcept {
+  // Direct marker control (sec. 3): each robot marker's spring pulls it to the person's
+  // corresponding marker, mapped onto the robot (control/marker_retargeting.hpp). The map is
+  // calibrated on the first frame of the mode where the person's base markers are usable; until
+  // then the robot holds its posture. Markers the safety layer excludes get no spring.
+  ContactInputs& in = contactIn_;
+  in.reshape = false;
+  for (auto& p : in.partner) p.valid = false;
+  in.expectedDistance = {1e9, 1e9};
+  filterWrenches(in);
+  const std::vector<int>& setIndex = calibrator_->setIndex();
+  for (std::size_t k = 0; k < humanSet_.size(); ++k) {
+    humanSet_[k] = k < kMaxMarkers && haveFrame_ && exclusion_.isUsable(k)
+                       ? markerPos_[k]
+                       : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  }
+  if (!calibrated_ && haveFrame_ && calibrator_->calibrate(humanSet_, retargeting_)) {
+    calibrated_ = true;
+    imitationStartNs_ = now;
+  }
+  lastForce_ = 0.0;
+  if (!calibrated_) return;
+  const double e = std::clamp(seconds(now - imitationStartNs_) / options_.engageSeconds, 0.0, 1.0);
+  const double blend = e * e * (3.0 - 2.0 * e);
+  for (std::size_t i = 0; i < setIndex.size(); ++i) {
+    const Eigen::Vector3d& p = humanSet_[static_cast<std::size_t>(setIndex[i])];
+    const bool usable = p.allFinite();
+    visible_[i] = usable ? 1 : 0;
+    if (!usable) continue;
+    const auto col = static_cast<Eigen::Index>(i);
+    targets_.col(col) =
+        startMarkers_.col(col) + blend * (retargeting_.target(i, p) - startMarkers_.col(col));
+  }
+  contact_.step(targets_, visible_, in, options_.periodS);
+  qTarget_ = contact_.commanded();
+  lastForce_ = std::max(contact_.externalTorque().externalWrench(Side::Right).head<3>().norm(),
+                        contact_.externalTorque().externalWrench(Side::Left).head<3>().norm());
+}
+
 void FirmwareLoop::startPrimitive(const Decision& d, std::int64_t now) noexcept {
   const bool revision = playing_ >= 0 && !performed_.empty();
   playing_ = d.robotLabel;
@@ -343,20 +458,7 @@ void FirmwareLoop::interaction(std::int64_t now) noexcept {
   }
   ContactInputs& in = contactIn_;
   in.reshape = true;
-  for (int side = 0; side < 2; ++side) {
-    const int s = sensorOfSide_[static_cast<std::size_t>(side)];
-    WristWrench& w = in.measured[static_cast<std::size_t>(side)];
-    if (s < 0) continue;
-    const hal::ft::Wrench& f = parts_.io.wrench(static_cast<std::size_t>(s));
-    // First-order low-pass (options_.ftCutoffHz): the contact loop through the drives' position
-    // loops and the sensor's cycle of delay rings at contact otherwise (a bouncing palm).
-    const double a =
-        options_.ftCutoffHz > 0.0
-            ? options_.periodS / (options_.periodS + 1.0 / (2.0 * M_PI * options_.ftCutoffHz))
-            : 1.0;
-    w.force += a * (Eigen::Vector3d(f[0], f[1], f[2]) - w.force);
-    w.torque += a * (Eigen::Vector3d(f[3], f[4], f[5]) - w.torque);
-  }
+  filterWrenches(in);
   if (playing_ >= 0) {
     const PrimitiveReference& ref =
         parts_.references.primitives[static_cast<std::size_t>(playing_)];
@@ -428,8 +530,10 @@ void FirmwareLoop::runController(std::int64_t now) noexcept {
       break;
     }
     case Controller::Interaction:
-    case Controller::MarkerImitation:
       interaction(now);
+      break;
+    case Controller::MarkerImitation:
+      imitate(now);
       break;
     case Controller::CompliantHold:
       if (supervisor_.state() == State::Stopping &&
@@ -475,7 +579,7 @@ void FirmwareLoop::exchangeDamping(std::uint64_t tick) noexcept {
   r.markers = static_cast<int>(std::min<std::size_t>(visible_.size(), kMaxMarkers));
   for (int i = 0; i < r.markers; ++i) {
     r.visible[static_cast<std::size_t>(i)] =
-        playing_ >= 0 ? visible_[static_cast<std::size_t>(i)] : 1;
+        playing_ >= 0 || calibrated_ ? visible_[static_cast<std::size_t>(i)] : 1;
   }
   if (tick % 5 == 0) parts_.dampingRequests.publish(r);  // 10 ms: the thread takes the newest
   std::uint64_t seq = dampingSeq_;
@@ -521,6 +625,10 @@ void FirmwareLoop::publish(const rt::TickTiming& timing, std::int64_t now) noexc
   t.contactForce = lastForce_;
   if (timing.missedPeriods > 0) ++overruns_;
   t.overruns = overruns_;
+  t.recording = recording_;
+  t.recordedFrames = recordedFrames_;
+  t.recorderDrops = recorderDrops_;
+  t.imitating = calibrated_ && supervisor_.commands().controller == Controller::MarkerImitation;
   parts_.telemetry.publish(t);
   if (parts_.telemetryMirror != nullptr) parts_.telemetryMirror->publish(t);
 
@@ -564,6 +672,7 @@ rt::TickVerdict FirmwareLoop::tick(const rt::TickTiming& timing) noexcept {
     ++staleDampingTicks_;
   }
   runController(now);
+  flushRecorder();
   publish(timing, now);
   if (world_ != nullptr) world_->step(now);
   return rt::TickVerdict::kContinue;

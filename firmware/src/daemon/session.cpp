@@ -56,7 +56,8 @@ LoopParts loopParts(const SessionModels& models, hal::RobotIo& io, hal::MocapRec
                    x.requests,
                    x.telemetry,
                    x.blackBox,
-                   &x.telemetryMirror};
+                   &x.telemetryMirror,
+                   &x.toRecorder};
 }
 
 void say(const char* fmt, ...) {

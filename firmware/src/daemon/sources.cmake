@@ -5,6 +5,7 @@ target_sources(mimetic_firmware PRIVATE
   src/daemon/symbolic_layer.cpp
   src/daemon/simulation.cpp
   src/daemon/daemon_shell.cpp
+  src/daemon/demonstration_recorder.cpp
   src/daemon/session.cpp
   src/daemon/virtual_session.cpp
   src/daemon/daemon.cpp

@@ -9,13 +9,12 @@
 #include "mimetic/control/balancer.hpp"
 #include "mimetic/control/kinematics.hpp"
 #include "mimetic/control/marker_damping.hpp"
+#include "mimetic/learning/imitation/retargeting_calibration.hpp"
 #include "mimetic/learning/mocap/features.hpp"
 
 namespace mimetic {
 
 namespace {
-
-constexpr const char* kHeadMarkers[] = {"head_lf", "head_rf", "head_lb", "head_rb"};
 
 // Positions of every set marker at `frame` (NaN if missing).
 std::vector<Eigen::Vector3d> setPositions(const mocap::MarkerSequence& seq, int frame) {
@@ -25,76 +24,17 @@ std::vector<Eigen::Vector3d> setPositions(const mocap::MarkerSequence& seq, int 
   return p;
 }
 
-bool allFinite(const std::vector<int>& ids, const std::vector<Eigen::Vector3d>& p) {
-  for (int k : ids) {
-    if (!p[static_cast<std::size_t>(k)].allFinite()) return false;
-  }
-  return true;
-}
-
-// Base frame of a marker cloud in set order: the pelvis spec, else the trunk fallback.
-bool baseFrameOf(const mocap::MarkerSet& set, const std::vector<Eigen::Vector3d>& p, Pose& out) {
-  for (const mocap::BaseFrameSpec* spec : {&set.baseFrame, &set.fallbackBaseFrame}) {
-    if (!allFinite(spec->markers, p)) continue;
-    out = mocap::anatomicalFrame(*spec, p);
-    if (out.R.allFinite()) return true;
-  }
-  return false;
-}
-
-double headHeight(const mocap::MarkerSet& set, const std::vector<Eigen::Vector3d>& p,
-                  const Pose& base) {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  int n = 0;
-  for (const char* id : kHeadMarkers) {
-    const int k = set.index(id);
-    if (k >= 0 && p[static_cast<std::size_t>(k)].allFinite()) {
-      sum += p[static_cast<std::size_t>(k)];
-      ++n;
-    }
-  }
-  return n == 0 ? std::numeric_limits<double>::quiet_NaN() : (sum / n - base.p).norm();
-}
-
 }  // namespace
 
 MarkerRetargeting calibrateRetargeting(const mocap::MarkerSequence& seq,
                                        const mocap::MarkerSet& set, const RobotModel& robot,
                                        const Pose& robotBase, const Eigen::VectorXd& q, int frame) {
+  const RetargetingCalibrator calibrator(set, robot, robotBase, q);
   MarkerRetargeting r;
-  // The robot's marker points at its posture, arranged in set order.
-  KinematicsData kin(robot);
-  forwardKinematics(robot, kin, robotBase, q);
-  computeMarkerPositions(robot, kin);
-  std::vector<Eigen::Vector3d> robotPoints(
-      set.markers.size(), Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
-  for (std::size_t i = 0; i < robot.markers.size(); ++i) {
-    const int k = set.index(robot.markers[i].name);
-    if (k >= 0)
-      robotPoints[static_cast<std::size_t>(k)] =
-          kin.markerPosition.col(static_cast<Eigen::Index>(i));
-  }
-  if (!baseFrameOf(set, robotPoints, r.robotBase0)) r.robotBase0 = robotBase;
-  const std::vector<Eigen::Vector3d> human = setPositions(seq, frame);
-  if (!baseFrameOf(set, human, r.humanBase0)) {
+  calibrator.prepare(r);
+  if (!calibrator.calibrate(setPositions(seq, frame), r)) {
     throw std::invalid_argument("frame " + std::to_string(frame) + " of " + seq.sourceFile +
                                 " has neither the pelvis nor the trunk markers for a base frame");
-  }
-  const double hr = headHeight(set, robotPoints, r.robotBase0);
-  const double hh = headHeight(set, human, r.humanBase0);
-  r.scale = std::isfinite(hr) && std::isfinite(hh) && hh > 0.1 ? hr / hh : 1.0;
-  // Trunk, head and pelvis markers: the remaining static mismatch becomes a constant offset.
-  r.offset.assign(robot.markers.size(), Eigen::Vector3d::Zero());
-  for (std::size_t i = 0; i < robot.markers.size(); ++i) {
-    const std::string& id = robot.markers[i].name;
-    const int k = set.index(id);
-    const bool trunk =
-        id.rfind("head_", 0) == 0 || id == "chest" || id == "back" || id == "r_shoulder" ||
-        id == "l_shoulder" ||
-        (k >= 0 && set.markers[static_cast<std::size_t>(k)].role == mocap::MarkerRole::Base);
-    if (!trunk || k < 0 || !human[static_cast<std::size_t>(k)].allFinite()) continue;
-    r.offset[i] = kin.markerPosition.col(static_cast<Eigen::Index>(i)) -
-                  r.map(human[static_cast<std::size_t>(k)]);
   }
   return r;
 }
@@ -121,7 +61,7 @@ ImitationResult imitate(const RobotModel& robot, const mocap::MarkerSequence& se
   int calibrationFrame = 0;
   while (calibrationFrame + 1 < seq.frameCount()) {
     Pose unused;
-    if (baseFrameOf(set, setPositions(seq, calibrationFrame), unused)) break;
+    if (personBaseFrame(set, setPositions(seq, calibrationFrame), unused)) break;
     ++calibrationFrame;
   }
   out.retargeting = calibrateRetargeting(seq, set, robot, base0, q, calibrationFrame);

@@ -1,16 +1,13 @@
 // C3D writer: Intel byte order, float point data in millimetres, Z-up, no analog channels.
 // Layout: block 1 header, blocks 2.. parameters (POINT and ANALOG groups), then the frames.
-// The file appears atomically: written to `path.tmp-<pid>`, synced, then renamed.
-#include <fcntl.h>
-#include <unistd.h>
-
+// The file appears atomically (io/atomic_file.hpp): a crash mid-write keeps the earlier file.
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
+#include <string>
+#include <system_error>
 
 #include "c3d_format.hpp"
+#include "mimetic/learning/io/atomic_file.hpp"
 #include "mimetic/learning/mocap/c3d.hpp"
 
 namespace mimetic::mocap {
@@ -183,34 +180,14 @@ std::string encode(const MarkerSequence& seq, const std::string& path) {
   return out;
 }
 
-/// Writes all of `bytes` to `tmp` and fsyncs it; false with errno set on failure.
-bool writeFile(const std::string& tmp, const std::string& bytes) {
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) return false;
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n == 0) errno = EIO;
-    if (n <= 0) break;
-    done += static_cast<std::size_t>(n);
-  }
-  const bool ok = done == bytes.size() && ::fsync(fd) == 0;
-  const int saved = errno;
-  const bool closed = ::close(fd) == 0;
-  if (!ok) errno = saved;  // report the write or fsync error, not close's
-  return ok && closed;
-}
-
 }  // namespace
 
 void writeC3d(const MarkerSequence& seq, const std::string& path) {
   const std::string bytes = encode(seq, path);
-  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-  if (!writeFile(tmp, bytes) || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw FormatError(path, "", "cannot write C3D: " + reason);
+  try {
+    writeFileAtomically(path, bytes);
+  } catch (const std::system_error& e) {
+    throw FormatError(path, "", std::string("cannot write C3D: ") + e.what());
   }
 }
 

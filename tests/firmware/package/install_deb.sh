@@ -52,7 +52,7 @@ entry=$(grep '^mimetic:' "$root/etc/passwd") || fail "postinst created no mimeti
 grep -q '^mimetic:' "$root/etc/group" || fail "postinst created no mimetic group"
 [ "${entry##*:}" = /usr/sbin/nologin ] || fail "mimetic user has a login shell: $entry"
 uid=$(echo "$entry" | cut -d : -f 3)
-for d in var/lib/mimetic var/lib/mimetic/models var/lib/mimetic/recordings; do
+for d in var/lib/mimetic var/lib/mimetic/models var/lib/mimetic/recordings var/lib/mimetic/demonstrations; do
   [ -d "$root/$d" ] || fail "/$d missing"
   [ "$(stat -c %u "$root/$d")" = "$uid" ] || fail "/$d is not owned by mimetic"
 done

@@ -25,8 +25,12 @@ sed -i 's|^  device: /dev/ttyS1.*|  device: /dev/ttyUSB0   # site: USB serial ad
 echo '# site: bus wiring checked 2024-05-02' >>"$etc/can/default.yaml"
 printf 'trained wave primitive\n' >"$state/models/wave.hmm"
 printf 'recorded take\n' >"$state/recordings/take1.c3d"
+printf 'taught demonstration\n' >"$state/demonstrations/demonstration-0001.c3d"
 rm "$root/etc/systemd/system/multi-user.target.wants/mimeticd.service"
-kept=$(digest "$etc/mimeticd.yaml" "$etc/can/default.yaml" "$state/models/wave.hmm" "$state/recordings/take1.c3d")
+kept_files="$etc/mimeticd.yaml $etc/can/default.yaml $state/models/wave.hmm
+  $state/recordings/take1.c3d $state/demonstrations/demonstration-0001.c3d"
+# shellcheck disable=SC2086 # the list splits on white space: the paths have none
+kept=$(digest $kept_files)
 owner=$(stat -c '%u:%g %a' "$state" "$state/models" "$state/recordings")
 
 # The next version changes the packaged defaults of can/default.yaml (edited above) and of the
@@ -46,8 +50,9 @@ dpkg_root "$root" --force-confold --install "$deb2" >"$work/dpkg2.out" 2>&1 ||
 [ "$(installed_version "$root")" = "install ok installed $version2-1" ] ||
   fail "after the upgrade dpkg status is '$(installed_version "$root")'"
 
-[ "$(digest "$etc/mimeticd.yaml" "$etc/can/default.yaml" "$state/models/wave.hmm" "$state/recordings/take1.c3d")" = "$kept" ] ||
-  fail "the upgrade changed an edited conffile, the model or the recording"
+# shellcheck disable=SC2086
+[ "$(digest $kept_files)" = "$kept" ] ||
+  fail "the upgrade changed an edited conffile, the model, the recording or the demonstration"
 grep -q '^  device: /dev/ttyUSB0' "$etc/mimeticd.yaml" || fail "mimeticd.yaml lost the edit"
 grep -q '^# default of the next version' "$etc/can/default.yaml.dpkg-dist" ||
   fail "the new default of can/default.yaml is not in can/default.yaml.dpkg-dist"

@@ -93,6 +93,10 @@ struct RecorderSection {
   double seconds = 5.0;   ///< [s] 1..60: length of the ring of state and commands
   std::string directory;  ///< where dumps go; after loading never empty (default
                           ///< "<state_dir>/recordings")
+  /// Teaching's demonstrations (demonstration_recorder.hpp); after loading never empty
+  /// (default "<state_dir>/demonstrations").
+  std::string demonstrations;
+  double demonstrationSeconds = 120.0;  ///< [s] 1..3600: a longer demonstration is cut
 };
 
 /// One gain the operator may set from the shell, with its bounds.

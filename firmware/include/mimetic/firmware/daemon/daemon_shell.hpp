@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "mimetic/firmware/daemon/daemon_config.hpp"
+#include "mimetic/firmware/daemon/demonstration_recorder.hpp"
 #include "mimetic/firmware/daemon/firmware_loop.hpp"
 #include "mimetic/firmware/shell/backend.hpp"
 
@@ -24,6 +25,8 @@ struct ShellContext {
   std::vector<GainSpec> gains;
   /// The loop thread's statistics, summarized by the daemon on request (non-RT side).
   std::function<std::string()> loopReport;
+  /// Teaching's demonstrations; none: `record` is refused. The shell thread is its status reader.
+  DemonstrationRecorder* recorder = nullptr;
 };
 
 class DaemonShellBackend final : public shell::ShellBackend {
@@ -42,11 +45,11 @@ class DaemonShellBackend final : public shell::ShellBackend {
 
   /// Current gain values (the shell thread writes them; the daemon reads).
   std::vector<double> gainValues() const;
-  bool recording() const noexcept { return recording_; }
 
  private:
   shell::ActionResult push(const OperatorRequest& r, const char* what);
   const Telemetry& latest();
+  void describeRecorder(const Telemetry& t, std::string& out);
 
   rt::LatestValue<Telemetry>& telemetry_;
   RequestRing& requests_;
@@ -54,7 +57,6 @@ class DaemonShellBackend final : public shell::ShellBackend {
   Telemetry snapshot_;
   std::uint64_t seq_ = 0;
   std::unique_ptr<std::atomic<double>[]> values_;  // the shell writes, the daemon reads
-  std::atomic<bool> recording_{false};
 };
 
 }  // namespace mimetic::firmware::daemon

@@ -5,7 +5,10 @@
 // latency to a 10 ms stream), check the markers (the software safety layer) and every monitor,
 // step the supervisor, run the controller its state commands -- homing, hold, or the
 // interaction: the decided primitive's marker targets with the hand springs, the F/T external
-// torques and the joint impedance (control/contact_motion.hpp) -- and send the joint targets.
+// torques and the joint impedance (control/contact_motion.hpp); or, in Imitation and Teaching,
+// the person's live markers mapped onto the robot (sec. 3, calibrated on the mode's first usable
+// frame) -- and send the joint targets. In Teaching, while the operator records, every accepted
+// mocap frame also goes to the demonstration recorder (demonstration_recorder.hpp).
 // The damping matrix comes from the 50 ms thread, the decisions from the symbolic layer, the
 // operator's requests from the shell, all through lock-free buffers (messages.hpp).
 //
@@ -22,6 +25,7 @@
 #include "mimetic/control/contact_motion.hpp"
 #include "mimetic/control/homing_trajectory.hpp"
 #include "mimetic/control/kinematics.hpp"
+#include "mimetic/firmware/daemon/demonstration_recorder.hpp"
 #include "mimetic/firmware/daemon/messages.hpp"
 #include "mimetic/firmware/rt/black_box.hpp"
 #include "mimetic/firmware/rt/latest_value.hpp"
@@ -33,6 +37,7 @@
 #include "mimetic/hal/mocap_receiver.hpp"
 #include "mimetic/hal/robot_io.hpp"
 #include "mimetic/learning/contact/primitive_references.hpp"
+#include "mimetic/learning/imitation/retargeting_calibration.hpp"
 #include "mimetic/learning/mocap/marker_set.hpp"
 
 namespace mimetic::firmware::daemon {
@@ -89,6 +94,7 @@ struct LoopParts {
   rt::LatestValue<Telemetry>& telemetry;
   LoopBlackBox& blackBox;
   rt::LatestValue<Telemetry>* telemetryMirror = nullptr;  ///< a second reader (the session)
+  RecorderRing* toRecorder = nullptr;  ///< Teaching's demonstrations; none: `record` is refused
 };
 
 /// The simulated world's turn inside a tick (--sim): after the firmware's sends, before the next
@@ -148,6 +154,11 @@ class FirmwareLoop final : public rt::TickHandler {
   void onStateEntry(supervisor::State s, std::int64_t now) noexcept;
   void runController(std::int64_t now) noexcept;
   void interaction(std::int64_t now) noexcept;
+  void imitate(std::int64_t now) noexcept;
+  void filterWrenches(ContactInputs& in) noexcept;
+  void beginImitation() noexcept;
+  void setRecording(bool on) noexcept;
+  void flushRecorder() noexcept;
   void startPrimitive(const Decision& d, std::int64_t now) noexcept;
   void partnerHands(ContactInputs& in) noexcept;
   void planHoming(const Eigen::VectorXd& from, std::int64_t now) noexcept;
@@ -198,6 +209,18 @@ class FirmwareLoop final : public rt::TickHandler {
   std::array<Eigen::Vector3d, kMaxMarkers> previousPos_{};
   std::array<bool, kMaxMarkers> previousVisible_{};
   std::array<int, 6> handMarkers_{};  // r_wrist_a, r_wrist_b, r_hand, l_wrist_a, l_wrist_b, l_hand
+
+  // Imitation and Teaching: the person-to-robot map, calibrated on the first usable frame.
+  std::unique_ptr<RetargetingCalibrator> calibrator_;
+  MarkerRetargeting retargeting_;
+  bool calibrated_ = false;
+  std::int64_t imitationStartNs_ = 0;
+  std::vector<Eigen::Vector3d> humanSet_;  // the live markers in set order, NaN where unusable
+
+  // Teaching's recording: the start and stop markers wait here while the ring is full.
+  bool recording_ = false, startPending_ = false, stopPending_ = false;
+  std::uint64_t recordedFrames_ = 0, recorderDrops_ = 0;
+  RecorderItem recorderItem_;
 
   // Damping from the 50 ms thread.
   DampingMatrix damping_;

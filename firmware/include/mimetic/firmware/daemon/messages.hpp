@@ -8,6 +8,7 @@
 //   symbolic layer -> loop   Decision         (latest value)
 //   shell -> loop            OperatorRequest  (SPSC ring)
 //   loop -> shell, summary   Telemetry        (latest value, every tick)
+//   loop -> recorder         RecorderItem     (SPSC ring, Teaching: demonstration_recorder.hpp)
 
 #include <array>
 #include <cstdint>
@@ -82,6 +83,10 @@ struct Telemetry {
   std::array<double, 2> delta{};  ///< hand-spring weights
   double contactForce = 0.0;      ///< |F| on the sensors beyond the hands' weight [N]
   std::uint64_t overruns = 0;
+  bool recording = false;            ///< Teaching: frames go to the demonstration recorder
+  std::uint64_t recordedFrames = 0;  ///< handed to the recorder since start
+  std::uint64_t recorderDrops = 0;   ///< frames the recorder's full ring refused
+  bool imitating = false;            ///< Imitation/Teaching: the person-to-robot map is calibrated
 };
 
 }  // namespace mimetic::firmware::daemon

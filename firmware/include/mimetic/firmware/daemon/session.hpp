@@ -46,6 +46,7 @@ struct Exchanges {
   rt::LatestValue<Telemetry> telemetry;        ///< the shell's reader
   rt::LatestValue<Telemetry> telemetryMirror;  ///< the session's reader
   LoopBlackBox blackBox;
+  RecorderRing toRecorder;  ///< Teaching's demonstrations
 };
 
 /// The loop's view of them.
