@@ -60,9 +60,12 @@ recorder:                               # black-box recorder (STYLE.md practice 
   demonstrations: ""                    # Teaching's demonstrations; "" = <state_dir>/demonstrations
   demonstration_seconds: 120            # s, 1..3600: longest demonstration (a longer one is cut)
 
-# Gains the operator may set from the shell: name [a-z][a-z0-9_]* (unique), unit, and
-# min <= default <= max in that unit. Giving `gains:` replaces the whole list; these are the
-# defaults.
+# Gains the operator may set from the shell (`arm`, `gains set NAME VALUE`); the loop applies them
+# at once. Names and units are the loop's: hand_spring_n_per_m (N/m, the hand spring of sec. 5.2),
+# wrist_spring_n_per_m (N/m), force_limit_n (N, the contact force limit) and damping_ratio ("1",
+# zeta of the 50 ms damping design); each at most once, with min <= default <= max. The loop starts
+# at the defaults (force_limit_n's replaces contact.force_limit_n). Giving `gains:` replaces the
+# whole list (a gain left out cannot be set); these are the defaults.
 gains:
   - {name: hand_spring_n_per_m, unit: N/m, min: 1000, max: 60000, default: 48000}
   - {name: wrist_spring_n_per_m, unit: N/m, min: 0, max: 20000, default: 8000}

@@ -115,19 +115,25 @@ MarkerController::MarkerController(const RobotModel& model, const MarkerControll
   }
   handOf_.assign(model.markers.size(), -1);
   for (int side = 0; side < 2; ++side) {
-    double sum = 0.0;
-    for (int m : model.hands[static_cast<std::size_t>(side)].handMarkers) {
+    for (int m : model.hands[static_cast<std::size_t>(side)].handMarkers)
       handOf_[static_cast<std::size_t>(m)] = side;
-      sum += model.markers[static_cast<std::size_t>(m)].stiffness;
-    }
-    handStiffness_[static_cast<std::size_t>(side)] =
-        params.handSpringStiffness > 0.0 ? params.handSpringStiffness : sum;
   }
+  setHandSpringStiffness(params.handSpringStiffness);
   handJ_.setZero(6, model.nv());
   DampingDesigner designer;
   if (!designer.design(K, mass_, params.dampingRatio, params.floorOmega, damping_)) {
     throw std::invalid_argument("damping design failed at the home posture of '" + model.name +
                                 "'");
+  }
+}
+
+void MarkerController::setHandSpringStiffness(double k) noexcept {
+  params_.handSpringStiffness = k;
+  for (int side = 0; side < 2; ++side) {
+    double sum = 0.0;
+    for (int m : model_.hands[static_cast<std::size_t>(side)].handMarkers)
+      sum += model_.markers[static_cast<std::size_t>(m)].stiffness;
+    handStiffness_[static_cast<std::size_t>(side)] = k > 0.0 ? k : sum;
   }
 }
 

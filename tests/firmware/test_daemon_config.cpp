@@ -194,7 +194,7 @@ TEST_F(DaemonConfigTest, ReadsEveryKindOfValue) {
            "loop: {rt_priority: 0, rt_cpu: 3, lock_memory: false,\n"
            "       setup_failure: fatal, period_ms: 1}\n"
            "homing: {speed_fraction: 1}\n"
-           "gains: [{name: k, unit: Nm/rad, min: -1, max: 1, default: 0}]\n");
+           "gains: [{name: damping_ratio, unit: \"1\", min: 0.5, max: 1, default: 0.9}]\n");
   EXPECT_EQ(c.shell.device, "/dev/ttyUSB0");
   EXPECT_EQ(c.shell.baud, 921600);
   EXPECT_EQ(c.shell.armSeconds, 60.0);
@@ -210,7 +210,8 @@ TEST_F(DaemonConfigTest, ReadsEveryKindOfValue) {
   EXPECT_EQ(c.loop.periodMs, 1.0);
   EXPECT_EQ(c.homing.speedFraction, 1.0);
   ASSERT_EQ(c.gains.size(), 1U);
-  EXPECT_EQ(c.gains[0].unit, "Nm/rad");
+  EXPECT_EQ(c.gains[0].name, "damping_ratio");
+  EXPECT_EQ(c.gains[0].defaultValue, 0.9);
 }
 
 TEST_F(DaemonConfigTest, RelativePathsResolveAgainstTheConfigFolder) {
@@ -450,35 +451,50 @@ TEST_F(DaemonConfigTest, DampingStaleNotAbovePeriodNamesBoth) {
 }
 
 TEST_F(DaemonConfigTest, GainDefaultOutsideBounds) {
-  const std::string m = errorOf(std::string(kRequired) +
-                                "gains:\n  - {name: k, unit: N, min: 1, max: 10, default: 11}\n");
+  const std::string m =
+      errorOf(std::string(kRequired) +
+              "gains:\n  - {name: force_limit_n, unit: N, min: 1, max: 10, default: 11}\n");
   expectHas(m, "gains[0].default: expected a number in [1, 10] (this gain's min and max), got 11");
 }
 
 TEST_F(DaemonConfigTest, GainMaxBelowMin) {
   expectHas(errorOf(std::string(kRequired) +
-                    "gains:\n  - {name: k, unit: N, min: 10, max: 1, default: 5}\n"),
+                    "gains:\n  - {name: force_limit_n, unit: N, min: 10, max: 1, default: 5}\n"),
             "gains[0].max: expected max >= min (10), got 1");
 }
 
 TEST_F(DaemonConfigTest, DuplicateGain) {
-  const std::string m = errorOf(std::string(kRequired) +
-                                "gains:\n"
-                                "  - {name: k, unit: N, min: 0, max: 1, default: 0}\n"
-                                "  - {name: j, unit: N, min: 0, max: 1, default: 0}\n"
-                                "  - {name: k, unit: N, min: 0, max: 2, default: 1}\n");
-  expectHas(m, "gains[2].name: duplicate gain 'k' (also gains[0]); expected unique names");
+  const std::string m =
+      errorOf(std::string(kRequired) +
+              "gains:\n"
+              "  - {name: force_limit_n, unit: N, min: 1, max: 9, default: 5}\n"
+              "  - {name: damping_ratio, unit: \"1\", min: 0.5, max: 1, default: 1}\n"
+              "  - {name: force_limit_n, unit: N, min: 1, max: 20, default: 9}\n");
+  expectHas(m,
+            "gains[2].name: duplicate gain 'force_limit_n' (also gains[0]); expected unique names");
 }
 
 TEST_F(DaemonConfigTest, GainBadName) {
   expectHas(errorOf(std::string(kRequired) +
                     "gains:\n  - {name: Hand Spring, unit: N, min: 0, max: 1, default: 0}\n"),
-            "gains[0].name: expected a name of [a-z][a-z0-9_]*");
+            "gains[0].name: expected one of the gains mimeticd applies (hand_spring_n_per_m, "
+            "wrist_spring_n_per_m, force_limit_n, damping_ratio), got 'Hand Spring'");
 }
 
 TEST_F(DaemonConfigTest, GainMissingKey) {
-  expectHas(errorOf(std::string(kRequired) + "gains:\n  - {name: k, min: 0, max: 1, default: 0}\n"),
+  expectHas(errorOf(std::string(kRequired) +
+                    "gains:\n  - {name: force_limit_n, min: 0, max: 1, default: 0}\n"),
             "gains[0].unit: missing required key");
+}
+
+TEST_F(DaemonConfigTest, GainTheLoopDoesNotHaveOrInAnotherUnit) {
+  expectHas(errorOf(std::string(kRequired) +
+                    "gains:\n  - {name: kp_hip, unit: Nm/rad, min: 0, max: 1, default: 0}\n"),
+            "gains[0].name: expected one of the gains mimeticd applies");
+  expectHas(errorOf(std::string(kRequired) +
+                    "gains:\n  - {name: hand_spring_n_per_m, unit: N/mm, min: 1, max: 60, "
+                    "default: 48}\n"),
+            "gains[0].unit: expected N/m, the unit of hand_spring_n_per_m, got 'N/mm'");
 }
 
 TEST_F(DaemonConfigTest, GainUnknownKey) {

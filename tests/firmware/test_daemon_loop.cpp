@@ -461,6 +461,15 @@ class SimStack {
     r.armed = true;
     return x_->requests.tryPush(r);
   }
+  /// `gains set` (armed or not, as the shell would not send it).
+  bool setGain(GainId gain, double value, bool armed = true) {
+    OperatorRequest r;
+    r.kind = OperatorRequest::Kind::SetGain;
+    r.gain = gain;
+    r.value = value;
+    r.armed = armed;
+    return x_->requests.tryPush(r);
+  }
 
   /// Prints what the tick did and checks the firmware's own share: no allocation, no lock
   /// (on the robot the plant is hardware and the bus is SocketCAN, a system call without
@@ -502,6 +511,7 @@ class SimStack {
   Exchanges& exchanges() { return *x_; }
   SyntheticPartner& partner() { return *partner_; }
   DemonstrationRecorder* recorder() { return recorder_.get(); }
+  const DampingWorker& damping() const { return *damping_; }
   std::int64_t nowNs() const { return clock_->nowNs(); }
 
  private:
@@ -694,6 +704,40 @@ TEST(FirmwareLoopTick, TeachingImitatesThePersonAndRecordsADemonstration) {
     high = std::max(high, seq.position(f, hand).z());
   }
   EXPECT_GT(high - low, 0.3) << "the recorded right hand did not rise";
+}
+
+// `gains set` reaches the controllers between two ticks: the hand and wrist springs, the force
+// limit and the damping ratio the 50 ms thread designs with; an unarmed request changes nothing.
+TEST(FirmwareLoopTick, OperatorGainsReachTheControllers) {
+  SimStack stack(Motion::RightHandHighFive);
+  FirmwareLoop& loop = stack.loop();
+  // The configured defaults (config/mimeticd.yaml) are where the loop starts.
+  EXPECT_EQ(loop.markerController().handSpringStiffness(0), 48000.0);
+  EXPECT_EQ(loop.markerController().params().wristSpringStiffness, 8000.0);
+  EXPECT_EQ(loop.forceLimitN(), 50.0);
+  EXPECT_EQ(loop.dampingRatio(), 0.7);
+  int chunk = 0;
+  for (; chunk < 1500 && loop.supervisor().state() != sv::State::Idle; ++chunk) {
+    stack.others(chunk);
+    stack.run(chunk);
+  }
+  ASSERT_EQ(loop.supervisor().state(), sv::State::Idle);
+  ASSERT_TRUE(stack.setGain(GainId::HandSpring, 20000.0));
+  ASSERT_TRUE(stack.setGain(GainId::WristSpring, 0.0));
+  ASSERT_TRUE(stack.setGain(GainId::ForceLimit, 30.0));
+  ASSERT_TRUE(stack.setGain(GainId::DampingRatio, 0.9));
+  ASSERT_TRUE(stack.setGain(GainId::HandSpring, 1000.0, /*armed=*/false));
+  for (int k = 0; k < 20; ++k, ++chunk) {
+    stack.others(chunk);
+    stack.run(chunk);
+  }
+  EXPECT_EQ(loop.markerController().handSpringStiffness(0), 20000.0);
+  EXPECT_EQ(loop.markerController().handSpringStiffness(1), 20000.0);
+  EXPECT_EQ(loop.markerController().params().wristSpringStiffness, 0.0);
+  EXPECT_EQ(loop.forceLimitN(), 30.0);
+  EXPECT_EQ(loop.dampingRatio(), 0.9);
+  EXPECT_EQ(stack.damping().lastZeta(), 0.9);
+  stack.expectRealTimeSafe();
 }
 
 }  // namespace

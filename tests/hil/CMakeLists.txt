@@ -35,4 +35,9 @@ else()
 endif()
 
 add_test(NAME hil.uml COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-in-uml.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(hil.uml PROPERTIES LABELS "hil;uml" TIMEOUT 700 SKIP_RETURN_CODE 77)
+# RUN_SERIAL: the guest's CANopen heartbeats run on real time, and a test beside it that takes a
+# core with SCHED_FIFO threads (the daemon session) stalls the guest past the consumer time (seen
+# in CI: every drive reported heartbeat loss). Alone it has a core; tools/test-all.sh's SCHED_IDLE
+# build only takes what it leaves.
+set_tests_properties(hil.uml PROPERTIES LABELS "hil;uml" TIMEOUT 700 SKIP_RETURN_CODE 77
+  RUN_SERIAL TRUE)

@@ -18,6 +18,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "mimetic/firmware/daemon/messages.hpp"
 #include "mimetic/loader/config_error.hpp"
 #include "mimetic/loader/yaml_node.hpp"
 
@@ -116,13 +117,6 @@ std::string readIpv4(const YamlNode& node) {
     node.fail("expected a dotted-quad IPv4 address such as 192.168.1.20, got " + got(node));
   }
   return text;
-}
-
-bool isIdentifier(const std::string& s) {
-  if (s.empty() || s[0] < 'a' || s[0] > 'z') return false;
-  return std::all_of(s.begin(), s.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
-  });
 }
 
 std::string join(const std::vector<const char*>& items) {
@@ -364,9 +358,14 @@ class Reader {
       GainSpec gain;
       const YamlNode name = item.at("name");
       gain.name = name.isMap() || name.isSequence() ? std::string() : name.asString();
-      if (!isIdentifier(gain.name)) {
-        name.fail("expected a name of [a-z][a-z0-9_]* such as hand_spring_n_per_m, got " +
-                  got(name));
+      const GainName* known = nullptr;
+      std::string names;
+      for (const GainName& g : kGainNames) {
+        if (g.name == gain.name) known = &g;
+        names += (names.empty() ? "" : ", ") + std::string(g.name);
+      }
+      if (known == nullptr) {
+        name.fail("expected one of the gains mimeticd applies (" + names + "), got " + got(name));
       }
       for (std::size_t j = 0; j < field.size(); ++j) {
         if (field[j].name == gain.name) {
@@ -378,6 +377,10 @@ class Reader {
       if (unit.isMap() || unit.isSequence())
         unit.fail("expected a unit such as N/m, got " + got(unit));
       gain.unit = unit.asString();
+      if (gain.unit != known->unit) {
+        unit.fail("expected " + std::string(known->unit) + ", the unit of " + gain.name + ", got " +
+                  got(unit));
+      }
       gain.min = readNumber(item.at("min"), Range{}, false);
       gain.max = readNumber(item.at("max"), Range{}, false);
       if (gain.max < gain.min) {

@@ -141,7 +141,9 @@ shell::ActionResult DaemonShellBackend::setGain(std::string_view name, double va
     values_[i] = value;
     OperatorRequest r;
     r.kind = OperatorRequest::Kind::SetGain;
-    r.gain = static_cast<int>(i);
+    for (const GainName& g : kGainNames) {
+      if (g.name == name) r.gain = g.id;  // the config admits only these names
+    }
     r.value = value;
     r.armed = true;
     return push(r, "gain");

@@ -32,7 +32,10 @@ bool DampingWorker::designOnce() {
   base.R = Eigen::Map<const Eigen::Matrix3d>(request_.baseR.data());
   const std::span<const std::uint8_t> visible(request_.visible.data(),
                                               static_cast<std::size_t>(request_.markers));
-  if (!design_.design(q_, base, visible, zeta_, floorOmega_, request_.stamp, matrix_)) return false;
+  // The loop's damping ratio (the operator's gain) when it sends one, else the configured one.
+  const double zeta = request_.zeta > 0.0 ? request_.zeta : zeta_;
+  lastZeta_.store(zeta, std::memory_order_relaxed);
+  if (!design_.design(q_, base, visible, zeta, floorOmega_, request_.stamp, matrix_)) return false;
   result_.stamp = request_.stamp;
   result_.n = static_cast<int>(matrix_.D.rows());
   Eigen::Map<Eigen::MatrixXd>(result_.D.data(), result_.n, result_.n) = matrix_.D;

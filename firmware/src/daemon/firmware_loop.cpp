@@ -231,10 +231,28 @@ void FirmwareLoop::handleRequests(std::uint64_t tick) noexcept {
       case OperatorRequest::Kind::RecordStop:
         setRecording(false);
         break;
-      default:
-        break;  // gains: the daemon applies them outside the loop
+      case OperatorRequest::Kind::SetGain:
+        if (r.armed) applyGain(r.gain, r.value);  // the shell checked the config's bounds
+        break;
     }
     armedRequest_ = false;
+  }
+}
+
+void FirmwareLoop::applyGain(GainId gain, double value) noexcept {
+  switch (gain) {
+    case GainId::HandSpring:
+      contact_.markerController().setHandSpringStiffness(value);
+      break;
+    case GainId::WristSpring:
+      contact_.markerController().setWristSpringStiffness(value);
+      break;
+    case GainId::ForceLimit:
+      options_.forceLimitN = value;
+      break;
+    case GainId::DampingRatio:
+      options_.dampingRatio = value;  // the next DampingRequest carries it
+      break;
   }
 }
 
@@ -581,6 +599,7 @@ void FirmwareLoop::exchangeDamping(std::uint64_t tick) noexcept {
     r.visible[static_cast<std::size_t>(i)] =
         playing_ >= 0 || calibrated_ ? visible_[static_cast<std::size_t>(i)] : 1;
   }
+  r.zeta = options_.dampingRatio;
   if (tick % 5 == 0) parts_.dampingRequests.publish(r);  // 10 ms: the thread takes the newest
   std::uint64_t seq = dampingSeq_;
   if (parts_.dampingResults.readLatest(dampingResult_, seq) && seq != dampingSeq_) {

@@ -105,6 +105,26 @@ LoopOptions loopOptionsOf(const DaemonConfig& c) {
       Eigen::AngleAxisd(c.mocap.labToRobot.yawDeg * M_PI / 180.0, Eigen::Vector3d::UnitZ())
           .toRotationMatrix();
   o.labToRobot.p = c.mocap.labToRobot.translation;
+  // The operator's gains start at their configured defaults.
+  for (const GainSpec& g : c.gains) {
+    for (const GainName& known : kGainNames) {
+      if (known.name != g.name) continue;
+      switch (known.id) {
+        case GainId::HandSpring:
+          o.contact.control.handSpringStiffness = g.defaultValue;
+          break;
+        case GainId::WristSpring:
+          o.contact.control.wristSpringStiffness = g.defaultValue;
+          break;
+        case GainId::ForceLimit:
+          o.forceLimitN = g.defaultValue;
+          break;
+        case GainId::DampingRatio:
+          o.dampingRatio = g.defaultValue;
+          break;
+      }
+    }
+  }
   return o;
 }
 

@@ -150,6 +150,14 @@ class MarkerController {
   const std::vector<JointLimitRepulsion>& limits() const noexcept { return limits_; }
   const RobotModel& model() const noexcept { return model_; }
   const MarkerControllerParams& params() const noexcept { return params_; }
+  /// The operator's gains (the firmware's `gains set`), between ticks. A hand spring stiffness
+  /// <= 0 takes the sum of the hand markers' stiffnesses, as at construction. Real-time safe.
+  void setHandSpringStiffness(double k) noexcept;
+  void setWristSpringStiffness(double k) noexcept { params_.wristSpringStiffness = k; }
+  /// The hand spring's stiffness of hand `side` (0 right, 1 left) [N/m].
+  double handSpringStiffness(int side) const noexcept {
+    return handStiffness_[static_cast<std::size_t>(side)];
+  }
   /// The generalized force of the last update (eq. 3 incl. damping and limits).
   const ControlVector& force() const noexcept { return force_; }
 

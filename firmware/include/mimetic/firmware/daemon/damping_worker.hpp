@@ -29,6 +29,8 @@ class DampingWorker {
   /// whether a result was published.
   bool designOnce();
   std::uint64_t designs() const noexcept { return designs_.load(std::memory_order_relaxed); }
+  /// The damping ratio of the newest design (the request's, else the constructor's).
+  double lastZeta() const noexcept { return lastZeta_.load(std::memory_order_relaxed); }
 
  private:
   MarkerDampingDesign design_;
@@ -41,6 +43,7 @@ class DampingWorker {
   DampingMatrix matrix_;
   Eigen::VectorXd q_;
   std::atomic<std::uint64_t> designs_{0};
+  std::atomic<double> lastZeta_{0.0};
   std::atomic<bool> running_{false};
   std::thread thread_;
 };

@@ -77,6 +77,8 @@ struct LoopOptions {
   double engageSeconds = 0.5;  ///< blend from the current posture into a primitive's targets
   /// A revised decision within this long of a primitive's start replaces it [s].
   double revisionSeconds = 1.0;
+  /// zeta the 50 ms thread designs the damping with (sent in each DampingRequest); 0: its own.
+  double dampingRatio = 0.0;
 };
 
 /// What the loop reads and writes, all owned by the daemon and outliving the loop.
@@ -143,6 +145,10 @@ class FirmwareLoop final : public rt::TickHandler {
   const std::vector<PerformedPrimitive>& performed() const noexcept { return performed_; }
   std::uint64_t staleDampingTicks() const noexcept { return staleDampingTicks_; }
   std::uint64_t dampingUpdates() const noexcept { return dampingUpdates_; }
+  /// The contact force limit now (LoopOptions::forceLimitN, or the operator's gain) [N].
+  double forceLimitN() const noexcept { return options_.forceLimitN; }
+  /// The damping ratio the loop asks the 50 ms thread for (0: the thread's own).
+  double dampingRatio() const noexcept { return options_.dampingRatio; }
   /// Times a hand released its spring because the contact force passed half the limit.
   std::uint64_t forceBackoffs() const noexcept { return backoffs_; }
 
@@ -158,6 +164,7 @@ class FirmwareLoop final : public rt::TickHandler {
   void filterWrenches(ContactInputs& in) noexcept;
   void beginImitation() noexcept;
   void setRecording(bool on) noexcept;
+  void applyGain(GainId gain, double value) noexcept;
   void flushRecorder() noexcept;
   void startPrimitive(const Decision& d, std::int64_t now) noexcept;
   void partnerHands(ContactInputs& in) noexcept;

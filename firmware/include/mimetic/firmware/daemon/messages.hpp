@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string_view>
 
 #include "mimetic/control/control_types.hpp"
 #include "mimetic/firmware/supervisor/supervisor_types.hpp"
@@ -22,6 +23,25 @@ inline constexpr int kMaxJoints = 64;
 inline constexpr int kMaxMarkers = 64;
 inline constexpr int kMaxDrivesTelemetry = 32;
 
+/// The gains the operator may set from the shell (`gains set NAME VALUE`), what the loop changes
+/// for each, and their units. The config's `gains:` list gives their bounds and start values.
+enum class GainId : std::uint8_t {
+  HandSpring,   ///< the hand spring of sec. 5.2 (MarkerController::setHandSpringStiffness)
+  WristSpring,  ///< the wrist spring (MarkerController::setWristSpringStiffness)
+  ForceLimit,   ///< the contact force limit (LoopOptions::forceLimitN)
+  DampingRatio  ///< zeta of the 50 ms damping design (sec. 3.1)
+};
+struct GainName {
+  GainId id;
+  std::string_view name, unit;
+};
+inline constexpr std::array<GainName, 4> kGainNames{{
+    {GainId::HandSpring, "hand_spring_n_per_m", "N/m"},
+    {GainId::WristSpring, "wrist_spring_n_per_m", "N/m"},
+    {GainId::ForceLimit, "force_limit_n", "N"},
+    {GainId::DampingRatio, "damping_ratio", "1"},
+}};
+
 /// The posture the damping thread designs D for (sec. 3.1): the marker controller's state.
 struct DampingRequest {
   std::uint64_t stamp = 0;  ///< the tick it was taken at
@@ -31,6 +51,7 @@ struct DampingRequest {
   std::array<double, 9> baseR{};  ///< column-major
   int markers = 0;
   std::array<std::uint8_t, kMaxMarkers> visible{};
+  double zeta = 0.0;  ///< damping ratio to design with (the operator's gain); 0: the thread's own
 };
 
 /// D for the marker controller, as plain numbers (column-major, n x n).
@@ -59,8 +80,8 @@ struct OperatorRequest {
   enum class Kind : std::uint8_t { Mode, Estop, Reset, SetGain, RecordStart, RecordStop };
   Kind kind = Kind::Mode;
   supervisor::EventType modeEvent = supervisor::EventType::RequestIdle;  ///< Kind::Mode
-  int gain = -1;       ///< Kind::SetGain: index in the gain table
-  double value = 0.0;  ///< Kind::SetGain
+  GainId gain = GainId::HandSpring;                                      ///< Kind::SetGain
+  double value = 0.0;                                                    ///< Kind::SetGain
   bool armed = false;  ///< the shell was armed when it was sent
 };
 
