@@ -5,10 +5,10 @@
 # package) in dev and all but integration, slow and package in asan, and checks formatting and
 # clang-tidy. Exit status 0 means everything passed.
 #
-# On two cores the tests leave CPU idle (the HIL suite steps a user-mode Linux in lock-step, the
-# daemon session runs in real time, the package tests wait on dpkg), so the next compute-bound
-# step runs beside them under SCHED_IDLE: the asan build beside the dev tests, clang-tidy beside
-# the asan tests. SCHED_IDLE work only gets the CPU no test wants, so the tests run as if alone.
+# On two cores the tests leave CPU idle (the daemon session runs in real time, the package tests
+# wait on dpkg, the last tests of a run leave a core free), so the next compute-bound step runs
+# beside them under SCHED_IDLE: the asan build beside the dev tests, clang-tidy beside the asan
+# tests. SCHED_IDLE work only gets the CPU no test wants. The HIL suites run alone (below).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${MIMETIC_JOBS:-$(nproc)}
@@ -64,16 +64,22 @@ cmake --build --preset dev -j "$jobs"
 cmake --preset asan -G Ninja >/dev/null
 
 background asan_build cmake --build --preset asan -j "$jobs"
-run_tests dev
+run_tests dev -LE hil
 stage "build (asan), started beside the dev tests"
 finish asan_build
+
+# The HIL suites run with nothing beside them, not even SCHED_IDLE work: the guest's CANopen
+# heartbeats run on real time, and with a compiler on the other core the user-mode Linux run took
+# 2.5 times as long and its drives reported heartbeat loss.
+run_tests dev -L hil
+run_tests asan -L hil
 
 # Three labels run in the dev build only: `integration` (whole-daemon sessions: under ASan a
 # session takes minutes, and the tick's memory and locking are checked by test_fw_loop there),
 # `slow` (long statistical runs whose code the shorter tests exercise) and `package` (dpkg and
 # systemd on the package, nothing for a sanitizer to see).
 background tidy cmake --build build/dev --target tidy
-run_tests asan -LE "integration|slow|package"
+run_tests asan -LE "integration|slow|package|hil"
 stage "style"
 cmake --build build/dev --target format-check
 stage "clang-tidy, started beside the asan tests"
