@@ -24,12 +24,9 @@ std::vector<Eigen::Vector3d> setPositions(const mocap::MarkerSequence& seq, int 
   return p;
 }
 
-}  // namespace
-
-MarkerRetargeting calibrateRetargeting(const mocap::MarkerSequence& seq,
-                                       const mocap::MarkerSet& set, const RobotModel& robot,
-                                       const Pose& robotBase, const Eigen::VectorXd& q, int frame) {
-  const RetargetingCalibrator calibrator(set, robot, robotBase, q);
+// The map calibrated at `frame` of `seq`; throws if that frame has no base markers.
+MarkerRetargeting calibrateAt(const RetargetingCalibrator& calibrator,
+                              const mocap::MarkerSequence& seq, int frame) {
   MarkerRetargeting r;
   calibrator.prepare(r);
   if (!calibrator.calibrate(setPositions(seq, frame), r)) {
@@ -39,32 +36,35 @@ MarkerRetargeting calibrateRetargeting(const mocap::MarkerSequence& seq,
   return r;
 }
 
+}  // namespace
+
+MarkerRetargeting calibrateRetargeting(const mocap::MarkerSequence& seq,
+                                       const mocap::MarkerSet& set, const RobotModel& robot,
+                                       const Pose& robotBase, const Eigen::VectorXd& q, int frame) {
+  return calibrateAt(RetargetingCalibrator(set, robot, robotBase, q), seq, frame);
+}
+
 ImitationResult imitate(const RobotModel& robot, const mocap::MarkerSequence& seq,
                         const mocap::MarkerSet& set, const ImitationOptions& options) {
   ImitationResult out;
   const int nm = static_cast<int>(robot.markers.size());
-  std::vector<int> setIndex;
-  for (const MarkerPoint& m : robot.markers) {
-    const int k = set.index(m.name);
-    if (k < 0)
-      throw std::invalid_argument("robot marker '" + m.name + "' is not in marker set '" +
-                                  set.name + "'");
-    setIndex.push_back(k);
-    out.markerNames.push_back(m.name);
-  }
-  if (seq.frameCount() == 0 || !(seq.rateHz > 0.0))
-    throw std::invalid_argument("empty recording " + seq.sourceFile);
-
   Eigen::VectorXd q =
       robot.home.size() == robot.nq() ? robot.home : Eigen::VectorXd::Zero(robot.nq());
   const Pose base0 = standingBasePose(robot, q);
+  // Throws when a robot marker is not in the set; its setIndex() maps robot markers to the set.
+  const RetargetingCalibrator calibrator(set, robot, base0, q);
+  const std::vector<int>& setIndex = calibrator.setIndex();
+  for (const MarkerPoint& m : robot.markers) out.markerNames.push_back(m.name);
+  if (seq.frameCount() == 0 || !(seq.rateHz > 0.0))
+    throw std::invalid_argument("empty recording " + seq.sourceFile);
+
   int calibrationFrame = 0;
   while (calibrationFrame + 1 < seq.frameCount()) {
     Pose unused;
     if (personBaseFrame(set, setPositions(seq, calibrationFrame), unused)) break;
     ++calibrationFrame;
   }
-  out.retargeting = calibrateRetargeting(seq, set, robot, base0, q, calibrationFrame);
+  out.retargeting = calibrateAt(calibrator, seq, calibrationFrame);
 
   MarkerController control(robot, options.control);
   MarkerDampingDesign design(control);  // what the 50 ms thread runs
