@@ -4,14 +4,12 @@
 // frame rate, the marker set's ids and the occlusions as they were; too-short and too-long
 // demonstrations and an unwritable folder are reported, never fatal.
 #include <gtest/gtest.h>
-#include <sys/resource.h>
-
 #include <cmath>
-#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "file_size_limit.hpp"
 #include "mimetic/firmware/daemon/demonstration_recorder.hpp"
 #include "mimetic/learning/mocap/c3d.hpp"
 #include "mimetic/learning/mocap/marker_set.hpp"
@@ -177,16 +175,10 @@ TEST(DemonstrationRecorder, AFailedSaveIsReportedAndLeavesTheEarlierFilesAsTheyW
   o.directory = dir.string();
   DemonstrationRecorder recorder(markerSet(), *ring, o);
   record(*ring, recorder, 10);
-  // A full disk, as the process sees it: files may not grow beyond 16 bytes (root too).
-  rlimit limit{};
-  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &limit), 0);
-  const rlimit original = limit;
-  const auto previous = std::signal(SIGXFSZ, SIG_IGN);
-  limit.rlim_cur = 16;
-  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limit), 0);
-  record(*ring, recorder, 10);
-  ::setrlimit(RLIMIT_FSIZE, &original);
-  std::signal(SIGXFSZ, previous);
+  {
+    const test::FileSizeLimit full(16);
+    record(*ring, recorder, 10);
+  }
   const RecorderStatus s = recorder.status();
   EXPECT_EQ(s.saved, 1U);
   EXPECT_NE(std::string(s.error.data()).find("demonstration-0002.c3d"), std::string::npos)

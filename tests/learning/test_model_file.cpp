@@ -2,12 +2,10 @@
 // (each message names the file and the key), plus the atomic save keeping a good file when a
 // save fails.
 #include <gtest/gtest.h>
-#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <bit>
-#include <csignal>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "file_size_limit.hpp"
 #include "mimetic/learning/hmm/model_file.hpp"
 #include "mimetic/loader/config_error.hpp"
 #include "paths.hpp"
@@ -249,15 +248,10 @@ TEST(ModelFile, AFailedSaveLeavesTheExistingFileIntact) {
   // unlike a read-only folder; SIGXFSZ ignored so the process survives).
   MotionPrimitive other = trainedPrimitive(Covariance::Diagonal);
   other.training.frames = 999;
-  rlimit limit{};
-  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &limit), 0);
-  const rlimit original = limit;
-  const auto previous = std::signal(SIGXFSZ, SIG_IGN);
-  limit.rlim_cur = 16;
-  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limit), 0);
-  EXPECT_THROW(saveMotionPrimitive(other, path), std::runtime_error);
-  ::setrlimit(RLIMIT_FSIZE, &original);
-  std::signal(SIGXFSZ, previous);
+  {
+    const test::FileSizeLimit full(16);
+    EXPECT_THROW(saveMotionPrimitive(other, path), std::runtime_error);
+  }
   for (const auto& e :
        std::filesystem::directory_iterator(std::filesystem::path(path).parent_path()))
     EXPECT_EQ(e.path().filename().string().find(".mimetic-tmp."), std::string::npos) << e.path();
