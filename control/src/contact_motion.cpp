@@ -108,7 +108,13 @@ ControlStatus ContactMotionController::step(const Eigen::Ref<const Eigen::Matrix
   const ControlStatus status = markers_.update(targets, visible, dt, hands_);
   const MarkerControlState& s = markers_.state();
   estimator_.update(in.measured, qc_, s.base, dt, tau_);  // (sec. 5.1)
-  impedance_.update(s.q, s.qdot, tau_, dt, qc_, qcdot_);  // (eqs. 6-8)
+  if (in.compliant) {
+    impedance_.update(s.q, s.qdot, tau_, dt, qc_, qcdot_);  // (eqs. 6-8)
+  } else {
+    impedance_.reset();  // no deviation kept: a later compliant tick starts from q_c = q
+    qc_ = s.q;
+    qcdot_ = s.qdot;
+  }
   return status;
 }
 

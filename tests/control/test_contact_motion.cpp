@@ -1,6 +1,7 @@
 // The per-tick contact controller (contact_motion.hpp) on the default robot: it holds still on
 // its own home markers, reaches a partner's palm with the hand spring when contact is expected
-// (and not when it is not), turns a wrist force into a compliant deviation of q_c, and neither
+// (and not when it is not), turns a wrist force into a compliant deviation of q_c (none without
+// the soft impedance), and neither
 // the tick nor the damping design allocates.
 #include <gtest/gtest.h>
 
@@ -100,6 +101,22 @@ TEST(ContactMotion, AWristForceMakesQcGiveWay) {
   const double moved = (pushed.controller.commanded() - free.controller.commanded()).norm();
   EXPECT_GT(moved, 0.01);  // rad: the arm yields to the force
   EXPECT_TRUE(pushed.controller.commanded().allFinite());
+}
+
+TEST(ContactMotion, WithoutTheSoftImpedanceQcFollowsTheMarkersAgainstAWristForce) {
+  Rig stiff, free;
+  ContactInputs in;
+  stiff.tare(in);
+  free.tare(in);
+  ContactInputs push = in;
+  push.measured[0].force += Eigen::Vector3d(20.0, 0.0, 0.0);
+  push.compliant = false;
+  stiff.run(push, 500);
+  free.run(in, 500);
+  EXPECT_LT((stiff.controller.commanded() - free.controller.commanded()).norm(), 1e-9);
+  EXPECT_EQ(stiff.controller.commanded(), stiff.controller.equilibrium().q);
+  // The estimator still sees the push (the loop reports the contact force from it).
+  EXPECT_GT(stiff.controller.externalTorque().externalWrench(Side::Right).head<3>().norm(), 10.0);
 }
 
 TEST(ContactMotion, TheTickAndTheDampingDesignAllocateNothing) {

@@ -405,10 +405,10 @@ class SimStack {
         partnerMotion, mocap_->port());
   }
 
-  /// The other threads' turn (outside the guards): the partner's frame, the damping design
-  /// every 50 ms, the recorder.
-  void others(int chunk) {
-    sent_ += partner_->send(clock_->nowNs(), *sim_) ? 1 : 0;
+  /// The other threads' turn (outside the guards): the partner's frame (unless the stream is
+  /// off), the damping design every 50 ms, the recorder.
+  void others(int chunk, bool mocap = true) {
+    if (mocap) sent_ += partner_->send(clock_->nowNs(), *sim_) ? 1 : 0;
     const int designEvery = std::max(1, static_cast<int>(config_.damping.periodMs / 10.0));
     if (chunk % designEvery == 0) damping_->designOnce();
     if (recorder_) recorder_->drain();
@@ -510,6 +510,8 @@ class SimStack {
   FirmwareLoop& loop() { return *loop_; }
   Exchanges& exchanges() { return *x_; }
   SyntheticPartner& partner() { return *partner_; }
+  SimulatedRobot& world() { return *sim_; }
+  const hal::bus::CanConfig& can() const { return can_; }
   DemonstrationRecorder* recorder() { return recorder_.get(); }
   const DampingWorker& damping() const { return *damping_; }
   std::int64_t nowNs() const { return clock_->nowNs(); }
@@ -704,6 +706,86 @@ TEST(FirmwareLoopTick, TeachingImitatesThePersonAndRecordsADemonstration) {
     high = std::max(high, seq.position(f, hand).z());
   }
   EXPECT_GT(high - low, 0.3) << "the recorded right hand did not rise";
+}
+
+// SafeStop holds compliantly (sec. 5.1): the mocap stream stops during an Interaction, the loop
+// holds where the joints are; a hand pressing on the robot's right palm deflects the right arm
+// (bounded), the left stays, and released, the arm returns to the hold.
+TEST(FirmwareLoopTick, SafeStopHoldsCompliantlyAndReturnsWhenReleased) {
+  SimStack stack(Motion::RightHandHighFive);
+  FirmwareLoop& loop = stack.loop();
+  int chunk = 0;
+  bool asked = false;
+  for (; chunk < 3000 && loop.supervisor().state() != sv::State::Interaction; ++chunk) {
+    if (!asked && loop.supervisor().state() == sv::State::Idle)
+      asked = stack.requestMode(sv::EventType::RequestInteraction);
+    stack.others(chunk);
+    stack.run(chunk);
+  }
+  ASSERT_EQ(loop.supervisor().state(), sv::State::Interaction);
+  for (int k = 0; k < 20; ++k, ++chunk) {
+    stack.others(chunk);
+    stack.run(chunk);
+  }
+  for (int k = 0; k < 200 && loop.supervisor().state() != sv::State::SafeStop; ++k, ++chunk) {
+    stack.others(chunk, /*mocap=*/false);
+    stack.run(chunk);
+  }
+  ASSERT_EQ(loop.supervisor().state(), sv::State::SafeStop) << describeLog(loop.supervisor().log());
+
+  Telemetry t;
+  std::uint64_t seq = 0;
+  const auto settle = [&](int chunks, const PartnerPalms& palms) {
+    for (int k = 0; k < chunks; ++k, ++chunk) {
+      stack.world().partnerPalms().publish(palms);
+      stack.others(chunk, false);
+      stack.run(chunk);
+    }
+    stack.exchanges().telemetryMirror.readLatest(t, seq);
+  };
+  settle(50, PartnerPalms{});
+  const Telemetry hold = t;
+  RobotPalms robot;
+  std::uint64_t palmSeq = 0;
+  ASSERT_TRUE(stack.world().robotPalms().readLatest(robot, palmSeq));
+  // A palm (radius 0.04 m, 2000 N/m) 2 cm into the robot's right palm from the front: 40 N.
+  PartnerPalms push;
+  push.valid[0] = true;
+  push.p[0] = robot.p[0];
+  push.p[0][0] += 0.02;
+  double pushed = 0.0, peakForce = 0.0;
+  for (int k = 0; k < 100; ++k) {
+    settle(1, push);
+    peakForce = std::max(peakForce, t.contactForce);
+    for (int d = 0; d < t.drives; ++d) {
+      pushed = std::max(pushed, std::abs(t.target[static_cast<std::size_t>(d)] -
+                                         hold.target[static_cast<std::size_t>(d)]));
+    }
+  }
+  const auto moved = [&](const Telemetry& a, const char* prefix) {
+    double m = 0.0;
+    for (int d = 0; d < a.drives; ++d) {
+      const std::string& joint = stack.can().drives[static_cast<std::size_t>(d)].joint;
+      if (joint.rfind(prefix, 0) != 0) continue;
+      m = std::max(m, std::abs(a.target[static_cast<std::size_t>(d)] -
+                               hold.target[static_cast<std::size_t>(d)]));
+    }
+    return m;
+  };
+  const double right = moved(t, "r_"), left = moved(t, "l_");
+  settle(250, PartnerPalms{});
+  const double back = moved(t, "r_");
+  std::printf(
+      "compliant hold: peak force %.1f N, right arm yielded %.3f rad (left %.4f), "
+      "%.4f rad from the hold 2.5 s after release\n",
+      peakForce, right, left, back);
+  EXPECT_EQ(loop.supervisor().state(), sv::State::SafeStop);
+  EXPECT_GT(peakForce, 10.0);
+  EXPECT_GT(right, 0.02);
+  EXPECT_LT(left, 0.2 * right);
+  EXPECT_LT(back, 0.2 * right);
+  EXPECT_GT(pushed, 0.0);
+  stack.expectRealTimeSafe();
 }
 
 // `gains set` reaches the controllers between two ticks: the hand and wrist springs, the force

@@ -63,6 +63,8 @@ FirmwareLoop::FirmwareLoop(const LoopParts& parts, const LoopOptions& options)
   const int nm = static_cast<int>(robot.markers.size());
   targets_.setZero(3, nm);
   startMarkers_.setZero(3, nm);
+  holdMarkers_.setZero(3, nm);
+  holdVisible_.assign(static_cast<std::size_t>(nm), 1);
   visible_.assign(static_cast<std::size_t>(nm), 0);
   const char* hands[6] = {"r_wrist_a", "r_wrist_b", "r_hand", "l_wrist_a", "l_wrist_b", "l_hand"};
   for (int i = 0; i < 6; ++i) {
@@ -315,6 +317,7 @@ void FirmwareLoop::onStateEntry(State s, std::int64_t now) noexcept {
         contact_.externalTorque().setBias(static_cast<Side>(side), WristWrench{}, qMeasured_,
                                           base0_);
       }
+      tared_ = true;
       playing_ = -1;
       settling_ = false;
       qTarget_ = qMeasured_;
@@ -322,7 +325,14 @@ void FirmwareLoop::onStateEntry(State s, std::int64_t now) noexcept {
       break;
     case State::Stopping:
     case State::SafeStop:
-      qTarget_ = qMeasured_;  // hold where the joints are
+      // Hold where the joints are: the robot's own markers there are the targets of a
+      // compliant hold (compliantHold()).
+      qTarget_ = qMeasured_.allFinite() ? qMeasured_ : qTarget_;
+      contact_.reset(qTarget_, base0_);
+      contact_.markerController().setDamping(damping_);
+      forwardKinematics(parts_.robot, kin_, base0_, qTarget_);
+      computeMarkerPositions(parts_.robot, kin_);
+      holdMarkers_ = kin_.markerPosition;
       stopStartNs_ = now;
       playing_ = -1;
       break;
@@ -400,6 +410,7 @@ void FirmwareLoop::imitate(std::int64_t now) noexcept {
   // then the robot holds its posture. Markers the safety layer excludes get no spring.
   ContactInputs& in = contactIn_;
   in.reshape = false;
+  in.compliant = supervisor_.commands().softImpedance;  // stiff in Imitation, soft in Teaching
   for (auto& p : in.partner) p.valid = false;
   in.expectedDistance = {1e9, 1e9};
   filterWrenches(in);
@@ -427,6 +438,23 @@ void FirmwareLoop::imitate(std::int64_t now) noexcept {
         startMarkers_.col(col) + blend * (retargeting_.target(i, p) - startMarkers_.col(col));
   }
   contact_.step(targets_, visible_, in, options_.periodS);
+  qTarget_ = contact_.commanded();
+  lastForce_ = std::max(contact_.externalTorque().externalWrench(Side::Right).head<3>().norm(),
+                        contact_.externalTorque().externalWrench(Side::Left).head<3>().norm());
+}
+
+void FirmwareLoop::compliantHold() noexcept {
+  // SafeStop and the controlled stop hold the posture they began in with the soft impedance
+  // (sec. 5.1): a person pushing the arm moves it by what the bounded torque of eq. 7 allows,
+  // and it returns when released. Only with sensors tared this session (a mode with contact
+  // ran): an untared reading holds the hands' weight, which would deflect the arm.
+  ContactInputs& in = contactIn_;
+  in.reshape = false;
+  in.compliant = tared_ && supervisor_.commands().softImpedance;
+  for (auto& p : in.partner) p.valid = false;
+  in.expectedDistance = {1e9, 1e9};
+  filterWrenches(in);
+  contact_.step(holdMarkers_, holdVisible_, in, options_.periodS);
   qTarget_ = contact_.commanded();
   lastForce_ = std::max(contact_.externalTorque().externalWrench(Side::Right).head<3>().norm(),
                         contact_.externalTorque().externalWrench(Side::Left).head<3>().norm());
@@ -476,6 +504,7 @@ void FirmwareLoop::interaction(std::int64_t now) noexcept {
   }
   ContactInputs& in = contactIn_;
   in.reshape = true;
+  in.compliant = supervisor_.commands().softImpedance;
   filterWrenches(in);
   if (playing_ >= 0) {
     const PrimitiveReference& ref =
@@ -554,6 +583,7 @@ void FirmwareLoop::runController(std::int64_t now) noexcept {
       imitate(now);
       break;
     case Controller::CompliantHold:
+      compliantHold();
       if (supervisor_.state() == State::Stopping &&
           seconds(now - stopStartNs_) > options_.stopSeconds) {
         handle(Event::of(EventType::ControlledStopDone), 0);

@@ -50,7 +50,11 @@ struct ContactInputs {
   std::array<PartnerHand, 2> partner{};
   /// d_r per hand [m] (the primitive's expected hand distance); +inf: no contact intended.
   std::array<double, 2> expectedDistance{1e9, 1e9};
-  bool reshape = true;                    ///< hand springs on (sec. 5.2) or plain marker following
+  bool reshape = true;  ///< hand springs on (sec. 5.2) or plain marker following
+  /// The soft joint impedance of sec. 5.1 (q_c yields to the wrists' external torques), or none:
+  /// q_c = q, stiff marker following where no contact is meant (Imitation). The estimate of
+  /// the external wrench is kept up to date either way.
+  bool compliant = true;
   std::array<WristWrench, 2> measured{};  ///< wrist F/T readings, sensor frame (biased)
 };
 

@@ -7,10 +7,13 @@
 // interaction: the decided primitive's marker targets with the hand springs, the F/T external
 // torques and the joint impedance (control/contact_motion.hpp); or, in Imitation and Teaching,
 // the person's live markers mapped onto the robot (sec. 3, calibrated on the mode's first usable
-// frame) -- and send the joint targets. In Teaching, while the operator records, every accepted
-// mocap frame also goes to the demonstration recorder (demonstration_recorder.hpp).
-// The damping matrix comes from the 50 ms thread, the decisions from the symbolic layer, the
-// operator's requests from the shell, all through lock-free buffers (messages.hpp).
+// frame); or SafeStop's compliant hold -- and send the joint targets. The soft impedance
+// (q_c yields to the wrists' forces) is on where the supervisor commands it (Interaction,
+// Teaching, the stops); Imitation follows the markers stiffly. In Teaching, while the operator
+// records, every accepted mocap frame also goes to the demonstration recorder
+// (demonstration_recorder.hpp). The damping matrix comes from the 50 ms thread, the decisions from
+// the symbolic layer, the operator's requests from the shell, all through lock-free buffers
+// (messages.hpp).
 //
 // tick() is real-time safe: noexcept, no allocation, no lock, no I/O but the CAN and UDP
 // sockets (test_fw_loop proves it with the allocation and lock guards). Construction allocates.
@@ -161,6 +164,7 @@ class FirmwareLoop final : public rt::TickHandler {
   void runController(std::int64_t now) noexcept;
   void interaction(std::int64_t now) noexcept;
   void imitate(std::int64_t now) noexcept;
+  void compliantHold() noexcept;
   void filterWrenches(ContactInputs& in) noexcept;
   void beginImitation() noexcept;
   void setRecording(bool on) noexcept;
@@ -198,6 +202,9 @@ class FirmwareLoop final : public rt::TickHandler {
   KinematicsData kin_;
   Eigen::Matrix3Xd targets_, startMarkers_;
   std::vector<std::uint8_t> visible_;
+  Eigen::Matrix3Xd holdMarkers_;  // SafeStop's targets: the robot's markers where it stopped
+  std::vector<std::uint8_t> holdVisible_;
+  bool tared_ = false;  // the wrist sensors were tared at home (a mode with contact began)
   ContactInputs contactIn_;
   int playing_ = -1;
   std::int64_t playStartNs_ = 0;
