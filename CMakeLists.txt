@@ -105,6 +105,12 @@ if(CLANG_TIDY AND RUN_CLANG_TIDY)
     "^${CMAKE_SOURCE_DIR}/(control|learning|hal|firmware|tools)/.*[.]cpp$"
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} COMMENT "clang-tidy check (${MIMETIC_TIDY_JOBS} jobs)"
     VERBATIM)
+  # CI's run: only the translation units changed since the commit in .ci/tidy-baseline (the script
+  # falls back to the full run above when it cannot tell).
+  add_custom_target(tidy-changed COMMAND ${CMAKE_COMMAND} -E env RUN_CLANG_TIDY=${RUN_CLANG_TIDY}
+    CLANG_TIDY=${CLANG_TIDY} ${CMAKE_SOURCE_DIR}/tools/tidy-changed.sh ${CMAKE_BINARY_DIR}
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} COMMENT "clang-tidy, changed since .ci/tidy-baseline"
+    USES_TERMINAL VERBATIM)
 elseif(CLANG_TIDY)
   set(MIMETIC_TIDY_SOURCES ${MIMETIC_ALL_SOURCES})
   list(FILTER MIMETIC_TIDY_SOURCES INCLUDE REGEX "\\.cpp$")

@@ -3,7 +3,9 @@
 # dependencies, builds the `dev` preset (warnings as errors) and the `asan` preset
 # (AddressSanitizer + UBSan), runs all ctest labels (unit, realdata, hil, integration, slow,
 # package) in dev and all but integration, slow and package in asan, and checks formatting and
-# clang-tidy. Exit status 0 means everything passed.
+# clang-tidy (tools/tidy-changed.sh: the translation units changed since the baseline in
+# .ci/tidy-baseline; a full run is `cmake --build build/dev --target tidy`). Exit status 0 means
+# everything passed.
 #
 # On two cores the tests leave CPU idle (the daemon session runs in real time, the package tests
 # wait on dpkg, the last tests of a run leave a core free), so the next compute-bound step runs
@@ -78,10 +80,10 @@ run_tests asan -L hil
 # session takes minutes, and the tick's memory and locking are checked by test_fw_loop there),
 # `slow` (long statistical runs whose code the shorter tests exercise) and `package` (dpkg and
 # systemd on the package, nothing for a sanitizer to see).
-background tidy cmake --build build/dev --target tidy
+background tidy tools/tidy-changed.sh build/dev  # not its target: no CMake configure check
 run_tests asan -LE "integration|slow|package|hil"
 stage "style"
 cmake --build build/dev --target format-check
-stage "clang-tidy, started beside the asan tests"
+stage "clang-tidy (changed since .ci/tidy-baseline; full: --target tidy), beside the asan tests"
 finish tidy
 stage "all tests passed"

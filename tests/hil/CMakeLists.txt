@@ -1,6 +1,7 @@
 # Hardware-in-loop tests (issue 7): the SocketCAN channel on real kernel vcan interfaces.
 #   test_hil_socketcan   label `hil`: skips outside the UML guest (no vcan), saying how to run it
 #   test_hil_robot       label `hil`: the CAN master against the mimetic-plant process
+#   test_hil_session     label `hil`: mimeticd's session against the mimetic-plant process
 #   hil.uml              labels `hil;uml`: boots user-mode Linux with vcan0-3 and runs the label
 #                        `hil` tests inside (excluding `uml`), so plain `ctest` and `ctest -L hil`
 #                        really exercise them. tests/hil/run-in-uml.sh BUILD_DIR does the same by hand.
@@ -32,6 +33,17 @@ else()
   target_compile_definitions(test_hil_robot PRIVATE MIMETIC_PLANT="$<TARGET_FILE:mimetic-plant>"
     MIMETIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_hil_robot mimetic-plant)
+  # mimeticd's whole session against the mimetic-plant process on five CAN FD buses
+  # (canfd0..4): 30 s simulated, lock-step, about four minutes in user-mode Linux (a cycle takes
+  # about 15 ms there), so its label is `hil-long` (`-L hil` matches it): hil.uml leaves it out
+  # unless MIMETIC_HIL_LONG=1.
+  add_executable(test_hil_session test_hil_session.cpp)
+  target_link_libraries(test_hil_session PRIVATE GTest::gtest_main mimetic_warnings mimetic::plant)
+  gtest_discover_tests(test_hil_session PROPERTIES LABELS hil-long TIMEOUT 900
+    SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" DISCOVERY_TIMEOUT 60)
+  target_compile_definitions(test_hil_session PRIVATE MIMETIC_PLANT="$<TARGET_FILE:mimetic-plant>"
+    MIMETIC_DAEMON="$<TARGET_FILE:mimeticd>" MIMETIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_hil_session mimetic-plant mimeticd)
 endif()
 
 add_test(NAME hil.uml COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-in-uml.sh ${CMAKE_BINARY_DIR})

@@ -17,7 +17,10 @@
 #
 # Environment: MIMETIC_UML (default linux.uml), MIMETIC_UML_TIMEOUT [s] (default 600),
 # MIMETIC_UML_MEM (default 256M), MIMETIC_UML_KEEP=1 keeps the temporary directory;
-# MIMETIC_HIL_CYCLES is passed to the guest (test_hil_robot's cycle count, for profiling).
+# MIMETIC_HIL_CYCLES is passed to the guest (test_hil_robot's cycle count, for profiling);
+# MIMETIC_HIL_LONG=1 also runs the label `hil-long` (test_hil_session: mimeticd against the plant
+# process for 30 s simulated, about four minutes in the guest), e.g.
+#   MIMETIC_HIL_LONG=1 MIMETIC_UML_TIMEOUT=900 tests/hil/run-in-uml.sh build/dev -R HilSession
 set -uo pipefail
 export PATH="$PATH:/usr/sbin:/sbin"  # ip and insmod, for a non-root caller too
 
@@ -77,6 +80,8 @@ trap 'echo "run-in-uml: interrupted" >&2; exit 1' INT TERM
   printf 'ctest_dir=%q\n' "$run/ctest"
   printf 'run=%q\n' "$run"
   [[ -z ${MIMETIC_HIL_CYCLES:-} ]] || printf 'export MIMETIC_HIL_CYCLES=%q\n' "$MIMETIC_HIL_CYCLES"
+  # Label `hil-long` (mimeticd's whole HIL session, minutes in the guest) only on request.
+  if [[ ${MIMETIC_HIL_LONG:-0} == 1 ]]; then printf 'hil_exclude=uml\n'; else printf 'hil_exclude=%q\n' 'uml|long'; fi
   printf 'set --'
   if (($#)); then printf ' %q' "$@"; fi
   printf '\n'

@@ -52,11 +52,20 @@ setup() {
     ip link set "can$i" mtu 16 || return 1
     ip link set up "can$i" || return 1
   done
+  # The loopback interface: the simulated partner's mocap stream goes to 127.0.0.1.
+  ip link set up lo || return 1
+  # config/can/fd.yaml's five CAN FD buses (the HIL session of mimeticd).
+  for i in 0 1 2 3 4; do
+    ip link add dev "canfd$i" type vcan || return 1
+    ip link set "canfd$i" mtu 72 || return 1
+    ip link set up "canfd$i" || return 1
+  done
   echo "uml-init: kernel $(uname -r), interfaces:"
   for i in 0 1 2 3; do
     echo "  vcan$i mtu $(cat /sys/class/net/vcan$i/mtu)"
   done
   echo "  can0..can11 (vcan) mtu $(cat /sys/class/net/can0/mtu)"
+  echo "  canfd0..canfd4 (vcan) mtu $(cat /sys/class/net/canfd0/mtu)"
 }
 
 if ! setup >"$log" 2>&1; then
@@ -65,8 +74,8 @@ if ! setup >"$log" 2>&1; then
 fi
 cd "$ctest_dir" || finish 1
 # Serial (-j1): the tests share the vcan interfaces. --no-tests=error: an empty selection fails.
-# "$@" holds run-in-uml.sh's extra arguments (set by $run/env).
-ctest --test-dir "$ctest_dir" -L hil -LE uml --no-tests=error --output-on-failure --timeout 120 \
+# "$@" holds run-in-uml.sh's extra arguments, hil_exclude the labels left out (set by $run/env).
+ctest --test-dir "$ctest_dir" -L hil -LE "${hil_exclude:-uml|long}" --no-tests=error --output-on-failure --timeout 120 \
   "$@" >>"$log" 2>&1
 status=$?
 # The measurements the tests print (no assertions on them), for the log.

@@ -1,6 +1,8 @@
 // mimeticd: the firmware that runs on the robot's Linux controller (issue 9).
 //   mimeticd --config /etc/mimetic/mimeticd.yaml         the robot (SocketCAN, live mocap)
 //   mimeticd --sim [--duration S] [--seed N] [--out DIR]  the simulated robot and partner
+//   mimeticd --sim --plant SOCKET --duration S ...        the same against a mimetic-plant
+//            process over SocketCAN (hardware-in-loop), in virtual time, lock-step with it
 //   mimeticd --check-config [--config FILE]               validate and print the configuration
 #include <CLI/CLI.hpp>
 #include <csignal>
@@ -10,6 +12,7 @@
 #include "mimetic/firmware/build_info.hpp"
 #include "mimetic/firmware/daemon/daemon.hpp"
 #include "mimetic/firmware/daemon/daemon_config.hpp"
+#include "mimetic/firmware/daemon/virtual_session.hpp"
 
 namespace {
 
@@ -44,10 +47,29 @@ int main(int argc, char** argv) {
     app.add_option("--seed", run.seed, "the simulated partner's seed");
     app.add_option("--out", run.outDir, "write summary.txt, interactions.csv and plots here");
     app.add_flag("-v,--verbose", run.verbose, "log the drives' boot");
+    std::string plantControl;
+    app.add_option("--plant", plantControl,
+                   "with --sim: the robot is a mimetic-plant on the configuration's CAN "
+                   "interfaces, this its control socket; runs lock-step in virtual time");
     CLI11_PARSE(app, argc, argv);
     if (showVersion) {
       std::printf("mimeticd %s\n", version());
       return 0;
+    }
+    if (!plantControl.empty()) {
+      if (!run.sim || !(run.durationS > 0.0)) {
+        std::fprintf(stderr, "mimeticd: --plant needs --sim and a --duration > 0 s\n");
+        return 2;
+      }
+      daemon::VirtualSessionOptions v;
+      v.minutes = run.durationS / 60.0;
+      v.seed = run.seed;
+      v.outDir = run.outDir;
+      v.verbose = run.verbose;
+      v.plantControl = plantControl;
+      const daemon::SessionReport r =
+          daemon::runVirtualSession(daemon::loadDaemonConfig(configPath), v);
+      return r.finalState == "Fault" ? 1 : 0;
     }
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);

@@ -96,6 +96,24 @@ SimulatedRobot::SimulatedRobot(const hal::bus::CanConfig& can, const RobotModel&
 
 SimulatedRobot::~SimulatedRobot() = default;
 
+std::optional<Eigen::Vector3d> nearestPartnerPalm(const PartnerPalms& palms,
+                                                  const Pose& worldToPlant,
+                                                  const Eigen::Vector3d& robotPalm) noexcept {
+  std::optional<Eigen::Vector3d> nearest;
+  double best = 1e9;
+  for (int h = 0; h < 2; ++h) {
+    if (!palms.valid[static_cast<std::size_t>(h)]) continue;
+    const Eigen::Vector3d c =
+        worldToPlant * Eigen::Vector3d::Map(palms.p[static_cast<std::size_t>(h)].data());
+    const double d = (c - robotPalm).norm();
+    if (d < best) {
+      best = d;
+      nearest = c;
+    }
+  }
+  return nearest;
+}
+
 hal::ChannelFactory SimulatedRobot::masterChannels() {
   return [this](const hal::bus::BusSpec& b) -> std::unique_ptr<hal::can::CanChannel> {
     for (std::size_t i = 0; i < can_.buses.size(); ++i) {
@@ -115,29 +133,22 @@ void SimulatedRobot::step(std::int64_t nowNs) noexcept {
     partnerSeq_ = seq;
     for (int side = 0; side < 2; ++side) {
       const std::string& wrist = side == 0 ? right_ : left_;
-      std::optional<plant::ContactBody> body;
-      // The robot's right hand meets whichever of the partner's palms is nearer; both palms are
-      // bodies for both hands, so the correspondence is decided by where the hands go.
-      std::optional<plant::ContactBody> nearest;
-      double best = 1e9;
       const Eigen::Vector3d* palm = plant_->palm(wrist);
-      for (int h = 0; h < 2 && palm != nullptr; ++h) {
+      std::optional<plant::ContactBody> nearest;
+      if (palm != nullptr) {
+        if (const auto c = nearestPartnerPalm(palms_, base0Inverse_, *palm)) {
+          nearest = plant::ContactBody{*c, radius_, stiffness_};
+        }
+      }
+      for (int h = 0; h < 2; ++h) {
         if (!palms_.valid[static_cast<std::size_t>(h)]) continue;
         const Eigen::Vector3d c =
             base0Inverse_ * Eigen::Vector3d::Map(palms_.p[static_cast<std::size_t>(h)].data());
-        const double d = (c - *palm).norm();
-        if (d < best) {
-          best = d;
-          nearest = plant::ContactBody{c, radius_, stiffness_};
-        }
-        const int slot = 2 * side + h;
-        const auto k = static_cast<std::size_t>(slot);
+        const auto k = static_cast<std::size_t>(2 * side) + static_cast<std::size_t>(h);
         if (seenCenter_[k]) largestJump_ = std::max(largestJump_, (c - previousCenter_[k]).norm());
         previousCenter_[k] = c;
         seenCenter_[k] = true;
       }
-      // Throws only for an unknown wrist, a plant without a robot or a bad sphere: none can
-      // happen here (the names are the configuration's, the robot and sphere are fixed).
       plant_->setContactBody(wrist, nearest);
     }
   }
@@ -177,7 +188,7 @@ void SimulatedRobot::step(std::int64_t nowNs) noexcept {
 // ---- the partner ----
 
 SimulatedPartner::SimulatedPartner(const mocap::MarkerSet& set, const PrimitiveReferences& refs,
-                                   SimulatedRobot& world, const PartnerOptions& options)
+                                   PartnerWorld& world, const PartnerOptions& options)
     : set_(set),
       refs_(refs),
       world_(world),

@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "mimetic/firmware/daemon/damping_worker.hpp"
+#include "mimetic/firmware/daemon/plant_process_world.hpp"
 #include "mimetic/firmware/daemon/session.hpp"
 #include "mimetic/firmware/rt/tick_clock.hpp"
 
@@ -14,15 +15,44 @@ SessionReport runVirtualSession(const DaemonConfig& config, const VirtualSession
   constexpr std::int64_t kStart = 1'000'000'000;  // virtual ns
   std::int64_t bootNow = kStart;
 
-  SimulatedRobot sim(models->can, models->robot);
-  hal::RobotIo io(models->can, sim.masterChannels());
-  hal::canopen::BootClock boot;
-  boot.now = [&] { return static_cast<std::uint64_t>(bootNow); };
-  boot.idle = [&] {
-    bootNow += 100'000;
-    sim.plant().poll(static_cast<std::uint64_t>(bootNow));
-  };
-  io.configure(boot);
+  std::unique_ptr<SimulatedRobot> sim;
+  std::unique_ptr<hal::RobotIo> io;
+  if (o.plantControl.empty()) {
+    sim = std::make_unique<SimulatedRobot>(models->can, models->robot);
+    io = std::make_unique<hal::RobotIo>(models->can, sim->masterChannels());
+    hal::canopen::BootClock boot;
+    boot.now = [&] { return static_cast<std::uint64_t>(bootNow); };
+    boot.idle = [&] {
+      bootNow += 100'000;
+      sim->plant().poll(static_cast<std::uint64_t>(bootNow));
+    };
+    io->configure(boot);
+  } else {
+    // The plant process answers on real time (and late under user-mode Linux): the boot runs
+    // on the system clock with generous timeouts, and virtual time continues from its end.
+    hal::RobotIoOptions ro;
+    ro.boot.bootUpTimeoutNs = 10'000'000'000;
+    ro.boot.sdoTimeoutNs = 2'000'000'000;
+    ro.boot.operationalTimeoutNs = 3'000'000'000;
+    io = std::make_unique<hal::RobotIo>(models->can, hal::socketCanChannels(), ro);
+    hal::canopen::BootClock boot = hal::canopen::systemBootClock();
+    boot.log = [&](const std::string& line) {
+      if (o.verbose) say("boot: %s", line.c_str());
+    };
+    io->configure(boot);
+    bootNow = boot.now != nullptr ? static_cast<std::int64_t>(boot.now()) : kStart;
+    say("drives configured over SocketCAN: %zu drives on %zu buses, %zu wrist sensors",
+        io->driveCount(), io->busCount(), io->sensorCount());
+  }
+  std::unique_ptr<PlantProcessWorld> plantWorld;
+  if (!o.plantControl.empty()) {
+    PlantProcessOptions po;
+    po.controlSocket = o.plantControl;
+    plantWorld = std::make_unique<PlantProcessWorld>(*io, models->robot, po);
+  }
+  WorldStep* world = sim ? static_cast<WorldStep*>(sim.get()) : plantWorld.get();
+  PartnerWorld& partnerWorld =
+      sim ? static_cast<PartnerWorld&>(*sim) : static_cast<PartnerWorld&>(*plantWorld);
 
   hal::MocapReceiverConfig mc;
   mc.bindAddress = "127.0.0.1";
@@ -30,9 +60,9 @@ SessionReport runVirtualSession(const DaemonConfig& config, const VirtualSession
   mc.limits.markerIds = static_cast<std::uint16_t>(models->markers.markers.size());
   hal::MocapReceiver mocap(mc);
   const auto x = std::make_unique<Exchanges>();
-  FirmwareLoop loop(loopParts(*models, io, &mocap, *x), loopOptionsOf(config));
+  FirmwareLoop loop(loopParts(*models, *io, &mocap, *x), loopOptionsOf(config));
   loop.setPrimitivesReady(true);
-  loop.setWorld(&sim);
+  loop.setWorld(world);
   loop.bootDone(true);
   DampingWorker damping(loop.markerController(), x->dampingRequests, x->dampingResults);
   SymbolicLayer symbolic(models->markers, models->motions, models->interactions, x->toSymbolic,
@@ -80,20 +110,22 @@ SessionReport runVirtualSession(const DaemonConfig& config, const VirtualSession
       series.push_back(t);
     }
     if (!asked && loop.supervisor().state() == supervisor::State::Idle) {
-      partner = std::make_unique<SimulatedPartner>(models->markers, models->references, sim, po);
+      partner =
+          std::make_unique<SimulatedPartner>(models->markers, models->references, partnerWorld, po);
       virtualNow.store(now);
       partner->start();
       partnerSince = now;
       asked = true;
     }
-    if (partnerSince > 0 && now - partnerSince >= 300'000'000) {
+    if (partnerSince > 0 && now - partnerSince >= 300'000'000 &&
+        loop.supervisor().state() == supervisor::State::Idle) {
       // The simulated operator, once the partner's markers stream: arm, mode interaction.
       OperatorRequest r;
       r.kind = OperatorRequest::Kind::Mode;
       r.modeEvent = supervisor::EventType::RequestInteraction;
       r.armed = true;
       x->requests.tryPush(r);
-      partnerSince = 0;
+      partnerSince = now;  // asked again in 300 ms if refused (the markers not yet fresh)
     }
   }
   if (partner) partner->stop();
@@ -106,7 +138,19 @@ SessionReport runVirtualSession(const DaemonConfig& config, const VirtualSession
         static_cast<unsigned long long>(mocap.stats().stale),
         static_cast<unsigned long long>(symbolic.stats().frames));
   }
-  SessionRecord record{config,  *models, loop,  symbolic.stats(), partner.get(), &sim,    series,
+  if (loop.supervisor().state() == supervisor::State::Fault) {
+    say("drive faults: %s", io->describeFaults().c_str());
+  }
+  if (plantWorld) {
+    say("plant process: %llu cycles without all feedback in %.2f s, %llu contact commands "
+        "(%llu failed%s%s)",
+        static_cast<unsigned long long>(plantWorld->incompleteCycles()),
+        PlantProcessOptions{}.feedbackTimeoutS,
+        static_cast<unsigned long long>(plantWorld->contactCommands()),
+        static_cast<unsigned long long>(plantWorld->controlErrors()),
+        plantWorld->controlErrors() > 0 ? ": " : "", plantWorld->lastControlError().c_str());
+  }
+  SessionRecord record{config,  *models, loop,  symbolic.stats(), partner.get(), sim.get(), series,
                        nullptr, done,    start, o.minutes * 60.0, o.verbose,     o.outDir};
   return reportSession(record);
 }

@@ -43,7 +43,25 @@ struct RobotPalms {
   std::array<std::array<double, 3>, 2> p{};
 };
 
-class SimulatedRobot final : public WorldStep {
+/// What the simulated partner sees of the world and puts into it: its palms become contact
+/// bodies, and it watches the robot's palms. The in-process SimulatedRobot, or an external
+/// mimetic-plant process (plant_process_world.hpp).
+class PartnerWorld {
+ public:
+  virtual ~PartnerWorld() = default;
+  virtual rt::LatestValue<PartnerPalms>& partnerPalms() noexcept = 0;
+  virtual rt::LatestValue<RobotPalms>& robotPalms() noexcept = 0;
+};
+
+/// The partner's palm nearest to the robot palm `robotPalm` (plant frame), in the plant frame
+/// (`worldToPlant` maps the robot world there); none without a valid palm. The robot's right
+/// hand meets whichever of the partner's palms is nearer: both palms are bodies for both hands,
+/// so the correspondence is decided by where the hands go.
+std::optional<Eigen::Vector3d> nearestPartnerPalm(const PartnerPalms& palms,
+                                                  const Pose& worldToPlant,
+                                                  const Eigen::Vector3d& robotPalm) noexcept;
+
+class SimulatedRobot final : public WorldStep, public PartnerWorld {
  public:
   /// Buses for `can`, the plant with `robot` (contact model), starting at the robot's home
   /// posture offset by `initialOffsetRad` on every joint (Homing then has work to do).
@@ -54,8 +72,8 @@ class SimulatedRobot final : public WorldStep {
   hal::ChannelFactory masterChannels();
   void step(std::int64_t nowNs) noexcept override;
   plant::Plant& plant() noexcept { return *plant_; }
-  rt::LatestValue<PartnerPalms>& partnerPalms() noexcept { return partnerPalms_; }
-  rt::LatestValue<RobotPalms>& robotPalms() noexcept { return robotPalms_; }
+  rt::LatestValue<PartnerPalms>& partnerPalms() noexcept override { return partnerPalms_; }
+  rt::LatestValue<RobotPalms>& robotPalms() noexcept override { return robotPalms_; }
   double peakContactDepth() const noexcept { return peakDepth_; }
   std::int64_t peakContactDepthNs() const noexcept { return peakDepthNs_; }
   /// When a robot palm entered a partner's palm (contact began), in order (ground truth).
@@ -111,7 +129,7 @@ struct PartnerOptions {
 class SimulatedPartner {
  public:
   SimulatedPartner(const mocap::MarkerSet& set, const PrimitiveReferences& references,
-                   SimulatedRobot& world, const PartnerOptions& options);
+                   PartnerWorld& world, const PartnerOptions& options);
   ~SimulatedPartner();
   SimulatedPartner(const SimulatedPartner&) = delete;
   SimulatedPartner& operator=(const SimulatedPartner&) = delete;
@@ -130,7 +148,7 @@ class SimulatedPartner {
 
   const mocap::MarkerSet& set_;
   const PrimitiveReferences& refs_;
-  SimulatedRobot& world_;
+  PartnerWorld& world_;
   PartnerOptions options_;
   std::mt19937 rng_;
   hal::UdpSocket socket_;

@@ -3,7 +3,10 @@
 // the same firmware loop, symbolic layer, damping design, simulated robot and simulated partner
 // as `mimeticd --sim`, run in lock-step on a virtual clock as fast as the machine allows (the
 // paper's 17 minutes in about a minute), deterministic for a seed. Loop latency is not measured
-// (no real time passes); everything else is reported as by the daemon.
+// (no real time passes); everything else is reported as by the daemon. With a plant control
+// socket the same session runs against an external mimetic-plant over SocketCAN
+// (`mimeticd --sim --plant SOCKET`, the HIL test): the drives boot on real time, then each tick
+// waits for the plant's answers.
 
 #include <string>
 
@@ -19,6 +22,10 @@ struct VirtualSessionOptions {
   bool shortcuts = false;
   std::string outDir;  ///< summary.txt, interactions.csv, session.csv, session.png; "" none
   bool verbose = false;
+  /// Hardware-in-loop: the robot is a mimetic-plant process on the configuration's SocketCAN
+  /// interfaces with its control socket here (plant_process_world.hpp); "": the in-process
+  /// simulated robot.
+  std::string plantControl;
 };
 
 /// Runs the session; throws as runDaemon does on configuration problems.
