@@ -678,6 +678,19 @@ TEST(FirmwareLoopTick, TeachingImitatesThePersonAndRecordsADemonstration) {
   std::printf("%s", transitions.c_str());
   std::printf("hand heights: home right %.3f left %.3f m, highest while imitating %.3f %.3f m\n",
               home[0], home[1], highest[0], highest[1]);
+  // The legs were balanced while the robot followed the person (sec. 3.2): soles fixed, the
+  // centre of gravity over their midpoint.
+  const BalanceStats& b = loop.balanceStats();
+  std::printf(
+      "balancing: %llu ticks (%llu refused, %llu clamped), sole drift %.2e m, COG offset at "
+      "the start %.2e m, COG error after 0.2 s %.2e m\n",
+      static_cast<unsigned long long>(b.ticks), static_cast<unsigned long long>(b.refused),
+      static_cast<unsigned long long>(b.clamped), b.maxSoleDriftM, b.initialCogErrorM,
+      b.maxCogErrorM);
+  EXPECT_GT(b.ticks, 1000U);
+  EXPECT_EQ(b.refused, 0U);
+  EXPECT_LT(b.maxSoleDriftM, 1e-6);
+  EXPECT_LT(b.maxCogErrorM, 0.005);
   stack.expectRealTimeSafe();
   EXPECT_TRUE(entered(loop.supervisor().log(), sv::State::Teaching)) << transitions;
   ASSERT_TRUE(recording && stopped && idle) << transitions;

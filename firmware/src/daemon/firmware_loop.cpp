@@ -86,6 +86,19 @@ FirmwareLoop::FirmwareLoop(const LoopParts& parts, const LoopOptions& options)
   }
   homing_.plan(qHome_, qHome_, velocityLimits_, options.homing);
   damping_ = contact_.markerController().damping();
+  bool legs = true;
+  for (const Leg& leg : robot.legs) legs = legs && leg.coordinates.size() == 6 && leg.soleLink >= 0;
+  if (legs) {
+    balancer_ = std::make_unique<Balancer>(robot, BalancerParams{});
+    // One update now, at configure time: Eigen's matrix products initialise their cache sizes
+    // (function-local statics, a lock) on first use, which must not happen in a tick.
+    qBalanced_ = qHome_;
+    balancer_->reset(qBalanced_, base0_);
+    balanceRequest_.baseOrientation = base0_.R;
+    balanceRequest_.baseHeight = base0_.p.z();
+    balancer_->update(qBalanced_, Eigen::VectorXd::Zero(robot.nv()), balanceRequest_,
+                      options.periodS);
+  }
   calibrator_ = std::make_unique<RetargetingCalibrator>(parts.markers, robot, base0_, qHome_);
   calibrator_->prepare(retargeting_);
   humanSet_.assign(parts.markers.markers.size(),
@@ -296,6 +309,7 @@ void FirmwareLoop::onStateEntry(State s, std::int64_t now) noexcept {
   // Leaving Teaching (for any state, a fault included) ends the demonstration being recorded.
   if (!supervisor_.commands().recordDemonstrations) setRecording(false);
   calibrated_ = false;  // Imitation and Teaching calibrate anew on their first usable frame
+  balancing_ = false;   // the legs are balanced from the posture the next marker mode starts at
   switch (s) {
     case State::Configuring:
       parts_.io.clearFaults();
@@ -439,8 +453,58 @@ void FirmwareLoop::imitate(std::int64_t now) noexcept {
   }
   contact_.step(targets_, visible_, in, options_.periodS);
   qTarget_ = contact_.commanded();
+  balance();
   lastForce_ = std::max(contact_.externalTorque().externalWrench(Side::Right).head<3>().norm(),
                         contact_.externalTorque().externalWrench(Side::Left).head<3>().norm());
+}
+
+void FirmwareLoop::balance() noexcept {
+  // The legs of q_c from the balancer (sec. 3.2): the marker controller's base orientation and
+  // height, both soles fixed where they stood, the COG over their midpoint. Reset on the first
+  // tick of a marker mode or primitive, from the posture the robot stands in then.
+  if (!balancer_) return;
+  BalanceStats& b = balanceStats_;
+  if (!balancing_) {
+    qBalanced_ = qTarget_;
+    balancer_->reset(qBalanced_, base0_);
+    balancing_ = true;
+    balancedTicks_ = 0;
+    b.initialCogErrorM =
+        std::max(b.initialCogErrorM, (balancer_->cog() - balancer_->cogTarget()).head<2>().norm());
+  }
+  const MarkerControlState& s = contact_.equilibrium();
+  BalanceRequest& r = balanceRequest_;
+  r.baseOrientation = s.base.R;
+  r.baseAngularVelocity = s.base.R * s.xi.tail<3>();
+  r.baseHeight = s.base.p.z();
+  r.baseHeightRate = (s.base.R * s.xi.head<3>()).z();
+  // The balancer integrates the legs: they carry over from its last tick, the upper body is
+  // this tick's q_c.
+  for (const int j : parts_.robot.upperBody) qBalanced_[j] = qTarget_[j];
+  const BalanceStatus status =
+      balancer_->update(qBalanced_, contact_.commandedRate(), r, options_.periodS);
+  for (const Leg& leg : parts_.robot.legs) {
+    for (const int j : leg.coordinates) qTarget_[j] = qBalanced_[j];
+  }
+  ++b.ticks;
+  if (status == BalanceStatus::LegLimit || status == BalanceStatus::LegSingular) ++b.refused;
+  if (status == BalanceStatus::RequestClamped || status == BalanceStatus::BaseMotionDropped) {
+    ++b.clamped;
+  }
+  const KinematicsData& k = balancer_->kinematics();
+  for (int side = 0; side < 2; ++side) {
+    const Leg& leg = parts_.robot.legs[static_cast<std::size_t>(side)];
+    b.maxSoleDriftM =
+        std::max(b.maxSoleDriftM, (k.linkPose[static_cast<std::size_t>(leg.soleLink)].p -
+                                   balancer_->sole(static_cast<Side>(side)).p)
+                                      .norm());
+  }
+  // The COG starts where the posture has it (initialCogErrorM) and converges at cogGain; the
+  // tracking error counts after that first approach (0.2 s).
+  if (static_cast<double>(++balancedTicks_) * options_.periodS > 0.2) {
+    b.maxCogErrorM =
+        std::max(b.maxCogErrorM, (balancer_->cog() - balancer_->cogTarget()).head<2>().norm());
+  }
 }
 
 void FirmwareLoop::compliantHold() noexcept {
@@ -532,6 +596,7 @@ void FirmwareLoop::interaction(std::int64_t now) noexcept {
     }
     contact_.step(targets_, visible_, in, options_.periodS);
     qTarget_ = contact_.commanded();
+    balance();
     // The contact force: the wrists' readings less the hands' own weight (sec. 5.1's estimate).
     lastForce_ = std::max(contact_.externalTorque().externalWrench(Side::Right).head<3>().norm(),
                           contact_.externalTorque().externalWrench(Side::Left).head<3>().norm());
@@ -554,6 +619,7 @@ void FirmwareLoop::interaction(std::int64_t now) noexcept {
     if (t > ref.duration()) {
       playing_ = -1;
       settling_ = true;
+      balancing_ = false;  // homing brings the legs home too
       planHoming(qTarget_, now);
     }
     return;

@@ -317,6 +317,10 @@ SessionReport reportSession(const SessionRecord& s) {
                : std::string())
        << "loop: " << r.ticks << " ticks, overruns " << r.overruns << ", stale damping ticks "
        << r.staleDampingTicks << "\n"
+       << "  legs balanced: " << s.loop.balanceStats().ticks << " ticks ("
+       << s.loop.balanceStats().refused << " refused), sole drift max "
+       << s.loop.balanceStats().maxSoleDriftM << " m, COG from its target max "
+       << s.loop.balanceStats().maxCogErrorM << " m\n"
        << "  wake-up latency: " << r.loopLatency << "\n"
        << "  compute: " << r.loopCompute << "\n";
   std::printf("%s", text.str().c_str());

@@ -17,7 +17,10 @@
 //
 // tick() is real-time safe: noexcept, no allocation, no lock, no I/O but the CAN and UDP
 // sockets (test_fw_loop proves it with the allocation and lock guards). Construction allocates.
-// Balancing of the legs (control/balancer.hpp) is not run here yet: the legs hold home.
+// Where the robot follows markers (Imitation, Teaching, a primitive in Interaction), the legs
+// come from the balancer (sec. 3.2, control/balancer.hpp): both soles stay where they stood,
+// the base realizes the marker controller's orientation and height, and the centre of gravity
+// stays over the soles' midpoint; elsewhere (homing, hold, the stops) they move with the rest.
 
 #include <Eigen/Core>
 #include <array>
@@ -25,6 +28,7 @@
 #include <memory>
 #include <vector>
 
+#include "mimetic/control/balancer.hpp"
 #include "mimetic/control/contact_motion.hpp"
 #include "mimetic/control/homing_trajectory.hpp"
 #include "mimetic/control/kinematics.hpp"
@@ -110,6 +114,16 @@ class WorldStep {
   virtual void step(std::int64_t nowNs) noexcept = 0;
 };
 
+/// What the balancer did over the loop's life (read while the loop does not run).
+struct BalanceStats {
+  std::uint64_t ticks = 0;        ///< ticks the legs were balanced
+  std::uint64_t refused = 0;      ///< ... LegLimit or LegSingular: the last legs were kept
+  std::uint64_t clamped = 0;      ///< ... RequestClamped or BaseMotionDropped
+  double maxSoleDriftM = 0.0;     ///< largest sole displacement from where it stood [m]
+  double initialCogErrorM = 0.0;  ///< largest COG offset of a posture balancing began from [m]
+  double maxCogErrorM = 0.0;  ///< largest horizontal COG distance from its target after 0.2 s [m]
+};
+
 /// One performed primitive, for the session summary (written by the loop; read after join()).
 struct PerformedPrimitive {
   int robotLabel = -1;
@@ -154,6 +168,8 @@ class FirmwareLoop final : public rt::TickHandler {
   double dampingRatio() const noexcept { return options_.dampingRatio; }
   /// Times a hand released its spring because the contact force passed half the limit.
   std::uint64_t forceBackoffs() const noexcept { return backoffs_; }
+  /// The legs' balancing; ticks stay 0 for a robot without two 6-joint legs.
+  const BalanceStats& balanceStats() const noexcept { return balanceStats_; }
 
  private:
   void readInputs(std::int64_t now) noexcept;
@@ -165,6 +181,7 @@ class FirmwareLoop final : public rt::TickHandler {
   void interaction(std::int64_t now) noexcept;
   void imitate(std::int64_t now) noexcept;
   void compliantHold() noexcept;
+  void balance() noexcept;
   void filterWrenches(ContactInputs& in) noexcept;
   void beginImitation() noexcept;
   void setRecording(bool on) noexcept;
@@ -205,6 +222,12 @@ class FirmwareLoop final : public rt::TickHandler {
   Eigen::Matrix3Xd holdMarkers_;  // SafeStop's targets: the robot's markers where it stopped
   std::vector<std::uint8_t> holdVisible_;
   bool tared_ = false;  // the wrist sensors were tared at home (a mode with contact began)
+  std::unique_ptr<Balancer> balancer_;  // none for a robot without two 6-joint legs
+  bool balancing_ = false;              // the balancer was reset on the posture it holds
+  std::uint64_t balancedTicks_ = 0;     // since that reset
+  BalanceRequest balanceRequest_;
+  Eigen::VectorXd qBalanced_;  // the balancer's whole-body configuration (legs integrated)
+  BalanceStats balanceStats_;
   ContactInputs contactIn_;
   int playing_ = -1;
   std::int64_t playStartNs_ = 0;
