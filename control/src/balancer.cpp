@@ -65,6 +65,12 @@ Balancer::Balancer(const RobotModel& model, const BalancerParams& params)
       throw std::invalid_argument("balancing needs two legs of 6 joints with a sole frame ('" +
                                   model.name + "')");
     }
+    // The sole's ancestors, parent-first: all a Newton step on the legs moves.
+    std::vector<int> chain;
+    for (int l = leg.soleLink; l > 0; l = model.links[static_cast<std::size_t>(l)].parent) {
+      chain.push_back(l);
+    }
+    legLinks_.insert(legLinks_.end(), chain.rbegin(), chain.rend());
   }
 }
 
@@ -101,7 +107,7 @@ double Balancer::solveLegsOnSoles(Eigen::VectorXd& q) noexcept {
   double worst = 0.0;
   for (int step = 0; step <= kMaxSteps; ++step) {
     worst = 0.0;
-    forwardKinematics(model_, kin_, base_, q);
+    forwardKinematicsLinks(model_, kin_, base_, q, legLinks_);  // the rest waits for update()
     for (int s = 0; s < 2; ++s) {
       const Leg& leg = model_.legs[static_cast<std::size_t>(s)];
       const Pose& now = kin_.linkPose[static_cast<std::size_t>(leg.soleLink)];

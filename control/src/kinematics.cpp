@@ -15,32 +15,49 @@ KinematicsData::KinematicsData(const RobotModel& model)
   comJacobian.setZero();
 }
 
+namespace {
+
+// Link i's pose and world joint axis from its parent's pose (forwardKinematics' step).
+inline void updateLink(const RobotModel& model, KinematicsData& data,
+                       const Eigen::Ref<const Eigen::VectorXd>& q, std::size_t i) noexcept {
+  const Link& link = model.links[i];
+  const Pose& parent = data.linkPose[static_cast<std::size_t>(link.parent)];
+  const Eigen::Matrix3d jointFrame = parent.R * link.origin.R;
+  Pose& pose = data.linkPose[i];
+  pose.p = parent.p + parent.R * link.origin.p;
+  data.jointAxisWorld[i] = jointFrame * link.axis;
+  const double value =
+      link.coordinate >= 0 ? link.multiplier * q[link.coordinate] + link.offset : 0.0;
+  switch (link.jointType) {
+    case JointType::Revolute:
+    case JointType::Continuous:
+      pose.R = jointFrame * Eigen::AngleAxisd(value, link.axis).toRotationMatrix();
+      break;
+    case JointType::Prismatic:
+      pose.R = jointFrame;
+      pose.p += data.jointAxisWorld[i] * value;
+      break;
+    case JointType::Fixed:
+      pose.R = jointFrame;
+      break;
+  }
+}
+
+}  // namespace
+
 void forwardKinematics(const RobotModel& model, KinematicsData& data, const Pose& base,
                        const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
   data.linkPose[0] = base;
   const auto n = model.links.size();
-  for (std::size_t i = 1; i < n; ++i) {
-    const Link& link = model.links[i];
-    const Pose& parent = data.linkPose[static_cast<std::size_t>(link.parent)];
-    const Eigen::Matrix3d jointFrame = parent.R * link.origin.R;
-    Pose& pose = data.linkPose[i];
-    pose.p = parent.p + parent.R * link.origin.p;
-    data.jointAxisWorld[i] = jointFrame * link.axis;
-    const double value =
-        link.coordinate >= 0 ? link.multiplier * q[link.coordinate] + link.offset : 0.0;
-    switch (link.jointType) {
-      case JointType::Revolute:
-      case JointType::Continuous:
-        pose.R = jointFrame * Eigen::AngleAxisd(value, link.axis).toRotationMatrix();
-        break;
-      case JointType::Prismatic:
-        pose.R = jointFrame;
-        pose.p += data.jointAxisWorld[i] * value;
-        break;
-      case JointType::Fixed:
-        pose.R = jointFrame;
-        break;
-    }
+  for (std::size_t i = 1; i < n; ++i) updateLink(model, data, q, i);
+}
+
+void forwardKinematicsLinks(const RobotModel& model, KinematicsData& data, const Pose& base,
+                            const Eigen::Ref<const Eigen::VectorXd>& q,
+                            std::span<const int> links) noexcept {
+  data.linkPose[0] = base;
+  for (const int i : links) {
+    if (i > 0) updateLink(model, data, q, static_cast<std::size_t>(i));
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -21,6 +22,13 @@ constexpr double kTargetMarginRad = 0.01;
 
 double seconds(std::int64_t ns) noexcept {
   return static_cast<double>(ns) * 1e-9;
+}
+
+// CLOCK_MONOTONIC [ns] (the vDSO: no system call), for the firmware's share of the tick.
+std::int64_t monotonicNs() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
 // The rigid bodies of the human marker set for the safety layer: the head, the pelvis and the
@@ -764,6 +772,7 @@ void FirmwareLoop::publish(const rt::TickTiming& timing, std::int64_t now) noexc
 }
 
 rt::TickVerdict FirmwareLoop::tick(const rt::TickTiming& timing) noexcept {
+  const std::int64_t cpu0 = monotonicNs();
   const std::int64_t now = timing.wakeNs;
   telemetry_.nowNs = now;
   if (dampingAtNs_ == 0) dampingAtNs_ = now;  // the configure-time D is fresh at the start
@@ -789,6 +798,7 @@ rt::TickVerdict FirmwareLoop::tick(const rt::TickTiming& timing) noexcept {
   runController(now);
   flushRecorder();
   publish(timing, now);
+  firmwareCompute_.record(monotonicNs() - cpu0);
   if (world_ != nullptr) world_->step(now);
   return rt::TickVerdict::kContinue;
 }

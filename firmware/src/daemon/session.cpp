@@ -322,7 +322,9 @@ SessionReport reportSession(const SessionRecord& s) {
        << s.loop.balanceStats().maxSoleDriftM << " m, COG from its target max "
        << s.loop.balanceStats().maxCogErrorM << " m\n"
        << "  wake-up latency: " << r.loopLatency << "\n"
-       << "  compute: " << r.loopCompute << "\n";
+       << "  compute: " << r.loopCompute << "\n"
+       << "  firmware compute (without the simulated world): "
+       << rt::formatSummary(s.loop.firmwareCompute()) << "\n";
   std::printf("%s", text.str().c_str());
   if (!s.outDir.empty()) {
     fs::create_directories(s.outDir);

@@ -207,8 +207,22 @@ void SimulatedPartner::start() {
   thread_ = std::thread([this] { run(); });
 }
 
+void SimulatedPartner::waitDoneUpTo(std::int64_t t) const noexcept {
+  for (std::int64_t v = doneUpTo_.load(std::memory_order_acquire);
+       v < t && running_.load(std::memory_order_relaxed);
+       v = doneUpTo_.load(std::memory_order_acquire)) {
+    doneUpTo_.wait(v, std::memory_order_acquire);
+  }
+}
+
 void SimulatedPartner::stop() {
   running_ = false;
+  doneUpTo_.fetch_add(1);  // wakes a waitDoneUpTo()
+  doneUpTo_.notify_all();
+  if (options_.virtualNow != nullptr) {
+    options_.virtualNow->fetch_add(1);  // wakes the partner blocked on the clock
+    options_.virtualNow->notify_all();
+  }
   if (thread_.joinable()) thread_.join();
 }
 
@@ -437,9 +451,11 @@ void SimulatedPartner::run() {
     if (virtualTime) {
       // Lock-step with the experiment's clock: this frame is done; wait for the next one's time.
       doneUpTo_.store(now, std::memory_order_release);
-      while (running_.load(std::memory_order_relaxed) &&
-             options_.virtualNow->load(std::memory_order_acquire) < next) {
-        std::this_thread::yield();
+      doneUpTo_.notify_all();
+      for (std::int64_t v = options_.virtualNow->load(std::memory_order_acquire);
+           running_.load(std::memory_order_relaxed) && v < next;
+           v = options_.virtualNow->load(std::memory_order_acquire)) {
+        options_.virtualNow->wait(v, std::memory_order_acquire);
       }
     } else {
       const timespec ts{static_cast<time_t>(next / 1'000'000'000),

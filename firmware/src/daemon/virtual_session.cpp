@@ -98,7 +98,8 @@ SessionReport runVirtualSession(const DaemonConfig& config, const VirtualSession
     if (partner) {
       // The partner's frames up to now are out (over loopback UDP, delivered at once).
       virtualNow.store(now, std::memory_order_release);
-      while (partner->doneUpTo() + 10'000'000 <= now) std::this_thread::yield();
+      virtualNow.notify_all();
+      partner->waitDoneUpTo(now - 10'000'000 + 1);
     }
     symbolic.drain();
     sinceDamping += chunk;

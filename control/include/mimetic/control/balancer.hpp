@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include "mimetic/control/kinematics.hpp"
 #include "mimetic/control/robot_model.hpp"
@@ -97,6 +98,7 @@ class Balancer {
   Pose base_;
   Eigen::Matrix3d stance_ = Eigen::Matrix3d::Identity();  // base orientation at reset
   std::array<Pose, 2> soles_;
+  std::vector<int> legLinks_;  // the links from the base to both soles, parent-first
   std::array<Vector6d, 2> previousLegs_{};
   Eigen::Vector3d cogTarget_ = Eigen::Vector3d::Zero();
   double standingHeight_ = 0.0;

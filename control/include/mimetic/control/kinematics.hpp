@@ -9,6 +9,7 @@
 // Real-time safe: after KinematicsData is constructed, no function here allocates.
 
 #include <Eigen/Core>
+#include <span>
 #include <vector>
 
 #include "mimetic/control/robot_model.hpp"
@@ -37,6 +38,14 @@ struct KinematicsData {
 /// before any other function below for the same configuration.
 void forwardKinematics(const RobotModel& model, KinematicsData& data, const Pose& base,
                        const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+
+/// forwardKinematics for the links `links` only, given parent-first, each link's parent either
+/// listed before it or already up to date in `data` (link 0 is set to `base`): e.g. the chain
+/// from the base to a sole, for an inverse kinematics step that moves nothing else. The same
+/// arithmetic per link as forwardKinematics, so the poses are bit-identical. Real-time safe.
+void forwardKinematicsLinks(const RobotModel& model, KinematicsData& data, const Pose& base,
+                            const Eigen::Ref<const Eigen::VectorXd>& q,
+                            std::span<const int> links) noexcept;
 
 /// World position of a point given in a link's frame (after forwardKinematics).
 Eigen::Vector3d pointPosition(const KinematicsData& data, int link,

@@ -35,6 +35,7 @@
 #include "mimetic/firmware/daemon/demonstration_recorder.hpp"
 #include "mimetic/firmware/daemon/messages.hpp"
 #include "mimetic/firmware/rt/black_box.hpp"
+#include "mimetic/firmware/rt/latency_histogram.hpp"
 #include "mimetic/firmware/rt/latest_value.hpp"
 #include "mimetic/firmware/rt/periodic_thread.hpp"
 #include "mimetic/firmware/rt/spsc_ring.hpp"
@@ -170,6 +171,9 @@ class FirmwareLoop final : public rt::TickHandler {
   std::uint64_t forceBackoffs() const noexcept { return backoffs_; }
   /// The legs' balancing; ticks stay 0 for a robot without two 6-joint legs.
   const BalanceStats& balanceStats() const noexcept { return balanceStats_; }
+  /// The firmware's own compute per tick: from the tick's start to its last send (monotonic
+  /// clock), without the simulated world's step; measured in virtual time too.
+  const rt::LatencyHistogram& firmwareCompute() const noexcept { return firmwareCompute_; }
 
  private:
   void readInputs(std::int64_t now) noexcept;
@@ -228,6 +232,7 @@ class FirmwareLoop final : public rt::TickHandler {
   BalanceRequest balanceRequest_;
   Eigen::VectorXd qBalanced_;  // the balancer's whole-body configuration (legs integrated)
   BalanceStats balanceStats_;
+  rt::LatencyHistogram firmwareCompute_;
   ContactInputs contactIn_;
   int playing_ = -1;
   std::int64_t playStartNs_ = 0;

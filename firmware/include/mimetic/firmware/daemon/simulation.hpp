@@ -123,7 +123,10 @@ struct PartnerOptions {
   bool shortcuts = false;
   double blendSeconds = 0.4;  ///< [s] from the held pose into the next performance
   /// Virtual time (virtual_session.hpp): frames at these times, in lock-step; null: real time.
-  const std::atomic<std::int64_t>* virtualNow = nullptr;
+  /// The clock's owner notifies it (std::atomic::notify_all) after each advance; the partner
+  /// blocks on it in between instead of spinning on a core the loop could use. stop() bumps it
+  /// by 1 ns to wake the partner.
+  std::atomic<std::int64_t>* virtualNow = nullptr;
 };
 
 class SimulatedPartner {
@@ -140,6 +143,8 @@ class SimulatedPartner {
   std::uint64_t framesSent() const noexcept { return sent_; }
   /// Virtual time: the time of the last frame sent (every frame up to it is out).
   std::int64_t doneUpTo() const noexcept { return doneUpTo_.load(std::memory_order_acquire); }
+  /// Virtual time: blocks until every frame up to `t` is out (or the partner stopped).
+  void waitDoneUpTo(std::int64_t t) const noexcept;
 
  private:
   void run();
