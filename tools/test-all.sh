@@ -10,7 +10,8 @@
 # On two cores the tests leave CPU idle (the daemon session runs in real time, the package tests
 # wait on dpkg, the last tests of a run leave a core free), so the next compute-bound step runs
 # beside them under SCHED_IDLE: the asan build beside the dev tests, clang-tidy beside the asan
-# tests. SCHED_IDLE work only gets the CPU no test wants. The HIL suites run alone (below).
+# tests. SCHED_IDLE work only gets the CPU no test wants. The HIL suites run alone (below), but
+# for mimeticd's lock-step HIL session, which runs beside the asan tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${MIMETIC_JOBS:-$(nproc)}
@@ -31,6 +32,14 @@ background() {
   local name=$1
   shift
   setsid chrt --idle 0 nice -n 19 "$@" >"$logs/$name.log" 2>&1 &
+  pids[$name]=$!
+}
+
+# beside NAME COMMAND...: as background, at normal priority (a share of the CPU, not leftovers).
+beside() {
+  local name=$1
+  shift
+  setsid "$@" >"$logs/$name.log" 2>&1 &
   pids[$name]=$!
 }
 
@@ -81,9 +90,17 @@ run_tests asan -L hil
 # `slow` (long statistical runs whose code the shorter tests exercise) and `package` (dpkg and
 # systemd on the package, nothing for a sanitizer to see).
 background tidy tools/tidy-changed.sh build/dev  # not its target: no CMake configure check
+# mimeticd's HIL session (label hil-long: 30 s simulated, about 5 minutes of one core in
+# user-mode Linux) in a guest of its own beside the asan tests. It runs lock-step in virtual
+# time and its bus plan (config/can/fd.yaml) allows the drives a 1 s heartbeat consumer time, so
+# sharing the CPU only slows it; normal priority, since SCHED_IDLE could starve it for seconds.
+beside hil_session env MIMETIC_HIL_LONG=1 MIMETIC_UML_TIMEOUT=1500 \
+  tests/hil/run-in-uml.sh build/dev -R HilSession
 run_tests asan -LE "integration|slow|package|hil"
 stage "style"
 cmake --build build/dev --target format-check
 stage "clang-tidy (changed since .ci/tidy-baseline; full: --target tidy), beside the asan tests"
 finish tidy
+stage "mimeticd's HIL session (user-mode Linux), beside the asan tests"
+finish hil_session
 stage "all tests passed"
