@@ -28,3 +28,7 @@ endif()
 add_executable(bench_hal bench_hal.cpp)
 target_link_libraries(bench_hal PRIVATE mimetic::hal benchmark::benchmark mimetic_warnings)
 target_compile_definitions(bench_hal PRIVATE MIMETIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The symbolic layer per mocap frame and the decision latency (issue 8), on the session's models.
+add_executable(bench_symbolic bench_symbolic.cpp)
+target_link_libraries(bench_symbolic PRIVATE mimetic::firmware benchmark::benchmark mimetic_warnings)
+target_compile_definitions(bench_symbolic PRIVATE MIMETIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
