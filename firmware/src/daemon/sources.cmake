@@ -1,6 +1,7 @@
 # mimeticd: the firmware binary (firmware/src/daemon) and the runtime it is made of.
 target_sources(mimetic_firmware PRIVATE
   src/daemon/firmware_loop.cpp
+  src/daemon/firmware_loop_modes.cpp
   src/daemon/damping_worker.cpp
   src/daemon/symbolic_layer.cpp
   src/daemon/simulation.cpp

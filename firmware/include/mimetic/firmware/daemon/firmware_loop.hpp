@@ -15,6 +15,9 @@
 // the symbolic layer, the operator's requests from the shell, all through lock-free buffers
 // (messages.hpp).
 //
+// firmware_loop.cpp has the tick and its plumbing, firmware_loop_modes.cpp what each controller
+// state does in it.
+//
 // tick() is real-time safe: noexcept, no allocation, no lock, no I/O but the CAN and UDP
 // sockets (test_fw_loop proves it with the allocation and lock guards). Construction allocates.
 // Where the robot follows markers (Imitation, Teaching, a primitive in Interaction), the legs
