@@ -58,6 +58,15 @@ Pose standingBasePose(const RobotModel& model, const Eigen::VectorXd& q) {
   return base;
 }
 
+BalanceRequest balanceRequestOf(const MarkerControlState& s) noexcept {
+  BalanceRequest r;
+  r.baseOrientation = s.base.R;
+  r.baseAngularVelocity = s.base.R * s.xi.tail<3>();
+  r.baseHeight = s.base.p.z();
+  r.baseHeightRate = (s.base.R * s.xi.head<3>()).z();
+  return r;
+}
+
 Balancer::Balancer(const RobotModel& model, const BalancerParams& params)
     : model_(model), params_(params), kin_(model), frameJ_(6, model.nv()) {
   for (const Leg& leg : model.legs) {

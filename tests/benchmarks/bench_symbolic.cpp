@@ -11,6 +11,7 @@
 //                             robot's decision is the one the loop acts on: the last within 1 s
 //                             of the first (a revision replaces an early guess)
 // The models come from config/mimeticd.yaml's state folder (trained there on first use).
+// BENCH_DEBUG=1 prints each interaction's decision (labels, right or wrong, times).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>

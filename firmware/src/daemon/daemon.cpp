@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cstdarg>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -18,6 +17,7 @@
 #include "mimetic/firmware/daemon/simulation.hpp"
 #include "mimetic/firmware/daemon/symbolic_layer.hpp"
 #include "mimetic/firmware/rt/atomic_file.hpp"
+#include "mimetic/firmware/rt/tick_clock.hpp"
 #include "mimetic/firmware/shell/shell.hpp"
 #include "mimetic/firmware/shell/shell_server.hpp"
 #include "mimetic/learning/contact/high_five.hpp"
@@ -32,12 +32,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using mocap::Motion;
-
-std::int64_t monotonicNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 }  // namespace
 int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* report,
@@ -68,7 +62,7 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
   if (sim) {
     clock.idle = [&] {
       std::this_thread::sleep_for(std::chrono::microseconds(100));
-      sim->plant().poll(static_cast<std::uint64_t>(monotonicNs()));
+      sim->plant().poll(static_cast<std::uint64_t>(rt::MonotonicClock{}.nowNs()));
     };
   }
   clock.log = [&](const std::string& s) {
@@ -160,7 +154,7 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
   std::unique_ptr<SimulatedPartner> partner;
 
   // ---- the session ----
-  const std::int64_t start = monotonicNs();
+  const std::int64_t start = rt::MonotonicClock{}.nowNs();
   const std::int64_t end =
       run.durationS > 0.0 ? start + static_cast<std::int64_t>(run.durationS * 1e9) : INT64_MAX;
   bool operatorAsked = false;
@@ -168,7 +162,8 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
   series.reserve(static_cast<std::size_t>(std::min(run.durationS, 3600.0) * 100.0) + 16);
   Telemetry t;
   std::uint64_t seq = 0;
-  while (monotonicNs() < end && (stopRequested == nullptr || !stopRequested->load())) {
+  while (rt::MonotonicClock{}.nowNs() < end &&
+         (stopRequested == nullptr || !stopRequested->load())) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     blackBoxWriter.serviceOnce();
     if (telemetryMirror->readLatest(t, seq) && series.size() < series.capacity()) {

@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <ctime>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
 #include "loop_time.hpp"
 #include "mimetic/control/balancer.hpp"
+#include "mimetic/firmware/rt/tick_clock.hpp"
 
 namespace mimetic::firmware::daemon {
 
@@ -20,13 +20,6 @@ using supervisor::EventType;
 using supervisor::State;
 
 constexpr double kTargetMarginRad = 0.01;
-
-// CLOCK_MONOTONIC [ns] (the vDSO: no system call), for the firmware's share of the tick.
-std::int64_t monotonicNs() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 // The rigid bodies of the human marker set for the safety layer: the head, the pelvis and the
 // upper trunk each keep their markers' distances; arms and hands are checked for jumps only.
@@ -101,7 +94,7 @@ FirmwareLoop::FirmwareLoop(const LoopParts& parts, const LoopOptions& options)
     balancer_->reset(qBalanced_, base0_);
     balanceRequest_.baseOrientation = base0_.R;
     balanceRequest_.baseHeight = base0_.p.z();
-    balancer_->update(qBalanced_, Eigen::VectorXd::Zero(robot.nv()), balanceRequest_,
+    balancer_->update(qBalanced_, Eigen::VectorXd::Zero(robot.nq()), balanceRequest_,
                       options.periodS);
   }
   calibrator_ = std::make_unique<RetargetingCalibrator>(parts.markers, robot, base0_, qHome_);
@@ -499,7 +492,7 @@ void FirmwareLoop::publish(const rt::TickTiming& timing, std::int64_t now) noexc
 }
 
 rt::TickVerdict FirmwareLoop::tick(const rt::TickTiming& timing) noexcept {
-  const std::int64_t cpu0 = monotonicNs();
+  const std::int64_t computeStart = rt::MonotonicClock{}.nowNs();  // vDSO: no system call
   const std::int64_t now = timing.wakeNs;
   telemetry_.nowNs = now;
   if (dampingAtNs_ == 0) dampingAtNs_ = now;  // the configure-time D is fresh at the start
@@ -525,7 +518,7 @@ rt::TickVerdict FirmwareLoop::tick(const rt::TickTiming& timing) noexcept {
   runController(now);
   flushRecorder();
   publish(timing, now);
-  firmwareCompute_.record(monotonicNs() - cpu0);
+  firmwareCompute_.record(rt::MonotonicClock{}.nowNs() - computeStart);
   if (world_ != nullptr) world_->step(now);
   return rt::TickVerdict::kContinue;
 }

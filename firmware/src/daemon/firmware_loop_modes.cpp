@@ -65,6 +65,11 @@ void FirmwareLoop::filterWrenches(ContactInputs& in) noexcept {
   }
 }
 
+double FirmwareLoop::largestWristForce() const noexcept {
+  return std::max(contact_.externalTorque().externalWrench(Side::Right).head<3>().norm(),
+                  contact_.externalTorque().externalWrench(Side::Left).head<3>().norm());
+}
+
 void FirmwareLoop::imitate(std::int64_t now) noexcept {
   // Direct marker control (sec. 3): each robot marker's spring pulls it to the person's
   // corresponding marker, mapped onto the robot (control/marker_retargeting.hpp). The map is
@@ -102,8 +107,7 @@ void FirmwareLoop::imitate(std::int64_t now) noexcept {
   contact_.step(targets_, visible_, in, options_.periodS);
   qTarget_ = contact_.commanded();
   balance();
-  lastForce_ = std::max(contact_.externalTorque().externalWrench(Side::Right).head<3>().norm(),
-                        contact_.externalTorque().externalWrench(Side::Left).head<3>().norm());
+  lastForce_ = largestWristForce();
 }
 
 void FirmwareLoop::balance() noexcept {
@@ -120,17 +124,12 @@ void FirmwareLoop::balance() noexcept {
     b.initialCogErrorM =
         std::max(b.initialCogErrorM, (balancer_->cog() - balancer_->cogTarget()).head<2>().norm());
   }
-  const MarkerControlState& s = contact_.equilibrium();
-  BalanceRequest& r = balanceRequest_;
-  r.baseOrientation = s.base.R;
-  r.baseAngularVelocity = s.base.R * s.xi.tail<3>();
-  r.baseHeight = s.base.p.z();
-  r.baseHeightRate = (s.base.R * s.xi.head<3>()).z();
+  balanceRequest_ = balanceRequestOf(contact_.equilibrium());
   // The balancer integrates the legs: they carry over from its last tick, the upper body is
   // this tick's q_c.
   for (const int j : parts_.robot.upperBody) qBalanced_[j] = qTarget_[j];
   const BalanceStatus status =
-      balancer_->update(qBalanced_, contact_.commandedRate(), r, options_.periodS);
+      balancer_->update(qBalanced_, contact_.commandedRate(), balanceRequest_, options_.periodS);
   for (const Leg& leg : parts_.robot.legs) {
     for (const int j : leg.coordinates) qTarget_[j] = qBalanced_[j];
   }
@@ -168,8 +167,7 @@ void FirmwareLoop::compliantHold() noexcept {
   filterWrenches(in);
   contact_.step(holdMarkers_, holdVisible_, in, options_.periodS);
   qTarget_ = contact_.commanded();
-  lastForce_ = std::max(contact_.externalTorque().externalWrench(Side::Right).head<3>().norm(),
-                        contact_.externalTorque().externalWrench(Side::Left).head<3>().norm());
+  lastForce_ = largestWristForce();
 }
 
 void FirmwareLoop::startPrimitive(const Decision& d, std::int64_t now) noexcept {
@@ -246,8 +244,7 @@ void FirmwareLoop::interaction(std::int64_t now) noexcept {
     qTarget_ = contact_.commanded();
     balance();
     // The contact force: the wrists' readings less the hands' own weight (sec. 5.1's estimate).
-    lastForce_ = std::max(contact_.externalTorque().externalWrench(Side::Right).head<3>().norm(),
-                          contact_.externalTorque().externalWrench(Side::Left).head<3>().norm());
+    lastForce_ = largestWristForce();
     // What the session reports: contact felt by the wrists, how close the palms came.
     PerformedPrimitive& p = performed_.back();
     // Contact: the wrists feel the partner while a hand spring pulls the hand to its palm

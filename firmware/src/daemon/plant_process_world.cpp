@@ -2,23 +2,13 @@
 
 #include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <stdexcept>
 
 #include "mimetic/control/balancer.hpp"
+#include "mimetic/firmware/rt/tick_clock.hpp"
 #include "mimetic/plant/control_socket.hpp"
 
 namespace mimetic::firmware::daemon {
-
-namespace {
-
-std::int64_t realNs() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
-}  // namespace
 
 PlantProcessWorld::PlantProcessWorld(hal::RobotIo& io, const RobotModel& robot,
                                      const PlantProcessOptions& options)
@@ -40,10 +30,10 @@ void PlantProcessWorld::awaitFeedback(std::int64_t nowNs) noexcept {
   // As the HIL tests' lock-step cycle: only the readable buses are drained (an empty receive is
   // a system call, and system calls are what user-mode Linux makes slow).
   const std::int64_t deadline =
-      realNs() + static_cast<std::int64_t>(options_.feedbackTimeoutS * 1e9);
+      rt::MonotonicClock{}.nowNs() + static_cast<std::int64_t>(options_.feedbackTimeoutS * 1e9);
   const auto now = static_cast<std::uint64_t>(nowNs);
   while (!io_.feedbackComplete()) {
-    if (realNs() > deadline) {
+    if (rt::MonotonicClock{}.nowNs() > deadline) {
       ++incomplete_;
       return;
     }

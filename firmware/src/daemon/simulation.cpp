@@ -1,4 +1,5 @@
 #include "mimetic/firmware/daemon/simulation.hpp"
+#include "mimetic/firmware/rt/tick_clock.hpp"
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -20,12 +21,6 @@ namespace mimetic::firmware::daemon {
 namespace {
 
 using mocap::Motion;
-
-std::int64_t monotonicNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 hal::can::InProcessEndpointConfig endpoint(const std::string& name) {
   hal::can::InProcessEndpointConfig c;
@@ -149,6 +144,8 @@ void SimulatedRobot::step(std::int64_t nowNs) noexcept {
         previousCenter_[k] = c;
         seenCenter_[k] = true;
       }
+      // Throws only for an unknown wrist, a plant without a robot or a bad sphere: none can
+      // happen here (the names are the configuration's, the robot and sphere are fixed).
       plant_->setContactBody(wrist, nearest);
     }
   }
@@ -323,7 +320,7 @@ void SimulatedPartner::run() {
 
   const std::int64_t period = 10'000'000;  // 100 Hz
   const bool virtualTime = options_.virtualNow != nullptr;
-  std::int64_t next = virtualTime ? options_.virtualNow->load() : monotonicNs();
+  std::int64_t next = virtualTime ? options_.virtualNow->load() : rt::MonotonicClock{}.nowNs();
   planNext(next);
   std::uint64_t robotSeq = 0;
   RobotPalms robot, robotHome;

@@ -17,6 +17,7 @@ SessionReport runVirtualSession(const DaemonConfig& config, const VirtualSession
 
   std::unique_ptr<SimulatedRobot> sim;
   std::unique_ptr<hal::RobotIo> io;
+  std::unique_ptr<PlantProcessWorld> plantWorld;
   if (o.plantControl.empty()) {
     sim = std::make_unique<SimulatedRobot>(models->can, models->robot);
     io = std::make_unique<hal::RobotIo>(models->can, sim->masterChannels());
@@ -43,9 +44,6 @@ SessionReport runVirtualSession(const DaemonConfig& config, const VirtualSession
     bootNow = boot.now != nullptr ? static_cast<std::int64_t>(boot.now()) : kStart;
     say("drives configured over SocketCAN: %zu drives on %zu buses, %zu wrist sensors",
         io->driveCount(), io->busCount(), io->sensorCount());
-  }
-  std::unique_ptr<PlantProcessWorld> plantWorld;
-  if (!o.plantControl.empty()) {
     PlantProcessOptions po;
     po.controlSocket = o.plantControl;
     plantWorld = std::make_unique<PlantProcessWorld>(*io, models->robot, po);
@@ -146,7 +144,7 @@ SessionReport runVirtualSession(const DaemonConfig& config, const VirtualSession
     say("plant process: %llu cycles without all feedback in %.2f s, %llu contact commands "
         "(%llu failed%s%s)",
         static_cast<unsigned long long>(plantWorld->incompleteCycles()),
-        PlantProcessOptions{}.feedbackTimeoutS,
+        plantWorld->options().feedbackTimeoutS,
         static_cast<unsigned long long>(plantWorld->contactCommands()),
         static_cast<unsigned long long>(plantWorld->controlErrors()),
         plantWorld->controlErrors() > 0 ? ": " : "", plantWorld->lastControlError().c_str());

@@ -125,12 +125,7 @@ ImitationResult imitate(const RobotModel& robot, const mocap::MarkerSequence& se
     for (int j : robot.upperBody) q[j] = s.q[j];
     Pose robotBase = s.base;
     if (options.balance) {
-      BalanceRequest request;
-      request.baseOrientation = s.base.R;
-      request.baseAngularVelocity = s.base.R * s.xi.tail<3>();
-      request.baseHeight = s.base.p.z();
-      request.baseHeightRate = (s.base.R * s.xi.head<3>()).z();
-      const BalanceStatus bs = balancer.update(q, s.qdot, request, options.dt);
+      const BalanceStatus bs = balancer.update(q, s.qdot, balanceRequestOf(s), options.dt);
       if (bs == BalanceStatus::RequestClamped) ++out.balanceClampedTicks;
       if (bs == BalanceStatus::BaseMotionDropped) ++out.balanceBaseDroppedTicks;
       if (bs == BalanceStatus::LegLimit || bs == BalanceStatus::LegSingular)

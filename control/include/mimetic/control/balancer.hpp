@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "mimetic/control/kinematics.hpp"
+#include "mimetic/control/marker_controller.hpp"
 #include "mimetic/control/robot_model.hpp"
 #include "mimetic/control/se3.hpp"
 
@@ -60,6 +61,10 @@ struct BalanceRequest {
   double baseHeight = 0.0;      ///< desired z of the base origin [m]
   double baseHeightRate = 0.0;  ///< its rate [m/s]
 };
+
+/// What marker control asks of the legs: the base orientation and height of its floating base
+/// `s`, with their rates (s.xi is the base twist in the base frame).
+BalanceRequest balanceRequestOf(const MarkerControlState& s) noexcept;
 
 /// The base pose that puts the soles of configuration q on the ground (z = 0) with their
 /// midpoint at the world origin, facing +x: the world frame of a standing robot.

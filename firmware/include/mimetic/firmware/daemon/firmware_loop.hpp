@@ -190,6 +190,8 @@ class FirmwareLoop final : public rt::TickHandler {
   void compliantHold() noexcept;
   void balance() noexcept;
   void filterWrenches(ContactInputs& in) noexcept;
+  /// |F| of the wrist that feels more: the contact force, the hands' own weight removed [N].
+  double largestWristForce() const noexcept;
   void beginImitation() noexcept;
   void setRecording(bool on) noexcept;
   void applyGain(GainId gain, double value) noexcept;

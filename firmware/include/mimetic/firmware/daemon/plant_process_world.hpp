@@ -39,6 +39,7 @@ class PlantProcessWorld final : public WorldStep, public PartnerWorld {
   rt::LatestValue<PartnerPalms>& partnerPalms() noexcept override { return partnerPalms_; }
   rt::LatestValue<RobotPalms>& robotPalms() noexcept override { return robotPalms_; }
 
+  const PlantProcessOptions& options() const noexcept { return options_; }
   /// Cycles whose feedback had not all arrived within feedbackTimeoutS.
   std::uint64_t incompleteCycles() const noexcept { return incomplete_; }
   /// Contact commands sent, and those the plant refused or did not answer.
