@@ -266,6 +266,31 @@ TEST(InProcessBus, ReceiveBatchDrainsAndClearsWouldBlock) {
   EXPECT_FALSE(ec);
 }
 
+// A master sends its cycle as one batch: delivered in order with one time stamp, and the
+// batch stops at the first frame the channel refuses (the frames before it are on the bus).
+TEST(InProcessBus, SendBatchDeliversInOrderAndStopsAtTheFirstBadFrame) {
+  InProcessBus bus;
+  InProcessChannel a(bus, endpoint("a"));
+  InProcessChannel b(bus, endpoint("b"));
+  std::array<CanFrame, 4> cycle{frame(0x201, {1}), frame(0x202, {2}), frame(0x80), frame(0x203)};
+  cycle[2].id = 0x800;  // above the 11-bit range: refused
+  std::error_code ec;
+  EXPECT_EQ(a.sendBatch(cycle, ec), 2U);
+  EXPECT_EQ(ec, CanErrc::invalid_id) << ec.message();
+  std::array<CanFrame, 8> got{};
+  EXPECT_EQ(b.receiveBatch(got, ec), 2U);
+  EXPECT_EQ(got[0].id, 0x201U);
+  EXPECT_EQ(got[1].id, 0x202U);
+  EXPECT_EQ(got[1].data[0], 2);
+  EXPECT_EQ(got[0].timestampNs, got[1].timestampNs);
+  EXPECT_GT(got[0].timestampNs, 0U);
+  const std::array<CanFrame, 2> good{frame(0x204), frame(0x205)};
+  EXPECT_EQ(a.sendBatch(good, ec), 2U);
+  EXPECT_FALSE(ec) << ec.message();
+  EXPECT_EQ(b.receiveBatch(got, ec), 2U);
+  EXPECT_EQ(got[1].id, 0x205U);
+}
+
 TEST(InProcessBus, SendAndReceiveDoNotAllocate) {
   InProcessBus bus;
   InProcessChannel a(bus, endpoint("a"));

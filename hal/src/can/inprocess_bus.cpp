@@ -37,9 +37,14 @@ std::size_t InProcessBus::inject(const CanFrame& frame) noexcept {
 }
 
 std::size_t InProcessBus::deliver(const InProcessChannel* from, const CanFrame& frame) noexcept {
-  CanFrame stamped = frame;
-  stamped.timestampNs = monotonicNs();
   const std::lock_guard lock(mutex_);
+  return deliverLocked(from, frame, monotonicNs());
+}
+
+std::size_t InProcessBus::deliverLocked(const InProcessChannel* from, const CanFrame& frame,
+                                        std::uint64_t stampNs) noexcept {
+  CanFrame stamped = frame;
+  stamped.timestampNs = stampNs;
   std::size_t delivered = 0;
   for (InProcessChannel* e : endpoints_) {
     if (e->accept(stamped, e == from)) ++delivered;
@@ -93,6 +98,34 @@ bool InProcessChannel::doSend(const CanFrame& frame, std::error_code& ec) noexce
   if (ec) return false;
   bus_.deliver(this, frame);
   return true;
+}
+
+std::size_t InProcessChannel::doSendBatch(std::span<const CanFrame> frames,
+                                          std::error_code& ec) noexcept {
+  // One lock and one time stamp for the batch (a master's cycle of frames), not one per frame.
+  ec.clear();
+  const std::uint64_t stampNs = monotonicNs();
+  const std::lock_guard lock(bus_.mutex_);
+  std::size_t n = 0;
+  for (; n < frames.size(); ++n) {
+    ec = validateForSend(frames[n], config_.fd);
+    if (ec) break;
+    bus_.deliverLocked(this, frames[n], stampNs);
+  }
+  return n;
+}
+
+std::size_t InProcessChannel::doReceiveBatch(std::span<CanFrame> frames,
+                                             std::error_code& ec) noexcept {
+  ec.clear();
+  const std::lock_guard lock(bus_.mutex_);
+  std::size_t n = 0;
+  for (; n < frames.size() && count_ > 0; ++n) {
+    frames[n] = ring_[head_];
+    head_ = (head_ + 1) % ring_.size();
+    --count_;
+  }
+  return n;
 }
 
 bool InProcessChannel::doReceive(CanFrame& frame, std::error_code& ec) noexcept {

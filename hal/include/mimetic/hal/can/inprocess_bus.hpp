@@ -46,6 +46,9 @@ class InProcessBus {
   void attach(InProcessChannel* endpoint);
   void detach(InProcessChannel* endpoint) noexcept;
   std::size_t deliver(const InProcessChannel* from, const CanFrame& frame) noexcept;
+  /// deliver() with the mutex held by the caller.
+  std::size_t deliverLocked(const InProcessChannel* from, const CanFrame& frame,
+                            std::uint64_t stampNs) noexcept;
 
   std::string name_;
   mutable std::mutex mutex_;
@@ -69,6 +72,8 @@ class InProcessChannel final : public CanChannel {
   friend class InProcessBus;
   bool doSend(const CanFrame& frame, std::error_code& ec) noexcept override;
   bool doReceive(CanFrame& frame, std::error_code& ec) noexcept override;
+  std::size_t doSendBatch(std::span<const CanFrame> frames, std::error_code& ec) noexcept override;
+  std::size_t doReceiveBatch(std::span<CanFrame> frames, std::error_code& ec) noexcept override;
   /// Called with the bus mutex held.
   bool accept(const CanFrame& frame, bool own) noexcept;
 
