@@ -2,13 +2,16 @@
 // holding a hand up (a high five) or forward (a low five), is not.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
 #include "mimetic/learning/interaction/rest_detector.hpp"
 #include "mimetic/learning/mocap/features.hpp"
 #include "mimetic/learning/mocap/marker_set.hpp"
+#include "mimetic/learning/mocap/synthetic_human.hpp"
 #include "paths.hpp"
 
 namespace mimetic::interaction {
@@ -74,6 +77,53 @@ TEST(RestDetector, AHeldHighFiveOrLowFiveIsNotRest) {
     }
     EXPECT_FALSE(any) << hand.transpose();
   }
+}
+
+// The simulated partner's people (1.55-1.90 m, proportions +-5 %) back home after Home
+// Positioning, held still for 0.5 s: every one is at rest. A tall, broad person's hands hang
+// 0.28 m to the side and 0.1 m forward of the pelvis; at the first bound of 0.3 m
+// (hand-to-base distance) the session's partner never rested and the interaction layer never
+// saw the next interaction start.
+TEST(RestDetector, EverySyntheticPersonBackHomeIsAtRest) {
+  const mocap::MarkerSet& set = markerSet();
+  int resting = 0;
+  double widest = 0.0;
+  constexpr int kPeople = 40;
+  for (unsigned seed = 1; seed <= kPeople; ++seed) {
+    mocap::SynthesisOptions o = mocap::randomSubject(mocap::Motion::HomePositioning, seed);
+    o.variation.occlusionRate = 0.0;
+    o.variation.labelSwapProbability = 0.0;
+    const mocap::MarkerSequence seq = mocap::synthesize(o, set);
+    mocap::OnlineFeatureExtractor features(set);
+    RestDetector rest(set);
+    std::vector<Eigen::Vector3d> pos(static_cast<std::size_t>(seq.markerCount()));
+    std::vector<std::uint8_t> vis(pos.size(), 1);
+    std::vector<double> values(static_cast<std::size_t>(features.dims()));
+    std::vector<std::uint8_t> mask(values.size());
+    const int last = seq.frameCount() - 1;
+    bool atRest = false;
+    for (int f = 0; f <= last + 50; ++f) {
+      for (int m = 0; m < seq.markerCount(); ++m) {
+        pos[static_cast<std::size_t>(m)] = seq.position(std::min(f, last), m);
+      }
+      if (!features.update(pos.data(), vis.data(), values.data(), mask.data())) continue;
+      atRest = rest.update(values.data(), mask.data());
+    }
+    const int rh = mocap::kBaseFeatureDims + 3 * [&] {
+      for (std::size_t k = 0; k < set.upperBody.size(); ++k) {
+        if (set.markers[static_cast<std::size_t>(set.upperBody[k])].id == "r_hand") {
+          return static_cast<int>(k);
+        }
+      }
+      return 0;
+    }();
+    widest = std::max(widest, std::hypot(values[static_cast<std::size_t>(rh)],
+                                         values[static_cast<std::size_t>(rh + 1)]));
+    resting += atRest ? 1 : 0;
+    EXPECT_TRUE(atRest) << "person " << seed;
+  }
+  std::printf("%d of %d people back home at rest; widest hand %.3f m from the base\n", resting,
+              kPeople, widest);
 }
 
 TEST(RestDetector, HiddenHandsAreNotRestAndBadOptionsAreRefused) {

@@ -22,7 +22,9 @@ struct RestOptions {
   int window = 30;                   ///< frames (0.3 s at 100 Hz)
   double stillRange = 0.03;          ///< [m]: 2 mm marker noise spans about 8 mm over 30 frames
   double handsBelowShoulders = 0.3;  ///< [m]
-  double handsNearBody = 0.3;        ///< [m], horizontal distance of each hand from the base
+  /// [m] horizontal distance of each hand from the base: a tall, broad person's hands hang
+  /// 0.30 m from it (test_rest_detector: 40 synthetic people, 1.55-1.90 m).
+  double handsNearBody = 0.4;
   /// [m] how far in front of the base (its x) a resting hand may be: a held low five or low ten
   /// request is still and low too, but its hand is held out in front (measured: rest 0.0-0.1 m).
   double handsForward = 0.15;
