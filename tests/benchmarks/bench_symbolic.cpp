@@ -8,7 +8,7 @@
 //                             decided while the partner was still moving) and from its onset
 //                             (onset_to_decision_ms); averages over the seven, with the count of
 //                             interactions decided (decided) and decided right (right). The
-//                             robot's decision is the one the loop acts on: the last within 1 s
+//                             robot's decision is the one the loop acts on: the last within 2 s
 //                             of the first (a revision replaces an early guess)
 // The models come from config/mimeticd.yaml's state folder (trained there on first use).
 // BENCH_DEBUG=1 prints each interaction's decision (labels, right or wrong, times).
@@ -33,7 +33,7 @@ using namespace mimetic::firmware::daemon;
 using mocap::Motion;
 
 constexpr std::int64_t kFrameNs = 10'000'000;        // 100 Hz
-constexpr std::int64_t kRevisionNs = 1'000'000'000;  // LoopOptions::revisionSeconds
+constexpr std::int64_t kRevisionNs = 2'000'000'000;  // LoopOptions::revisionSeconds
 
 struct Models {
   DaemonConfig config = loadDaemonConfig(MIMETIC_SOURCE_DIR "/config/mimeticd.yaml");
@@ -159,7 +159,7 @@ void BM_DecisionLatency(benchmark::State& state) {
       const std::int64_t until =
           k + 1 < performances.size() ? performances[k + 1].onsetNs : INT64_MAX;
       // The loop acts on the first decision and takes a revision within revisionSeconds of it
-      // (1 s, FirmwareLoop): the robot's decision is the last one in that second.
+      // (2 s, FirmwareLoop): the robot's decision is the last one in that window.
       const Decision* first = nullptr;
       const Decision* last = nullptr;
       for (const Decision& d : acts) {

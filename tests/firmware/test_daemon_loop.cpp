@@ -608,6 +608,72 @@ TEST(FirmwareLoopTick, AllocatesNothingAndTakesNoLockThroughAnInteraction) {
   EXPECT_EQ(loop.supervisor().state(), sv::State::Interaction) << transitions;
 }
 
+// A partner chaining interactions without returning home (sec. 6.4's short-cuts): the decision
+// for the next interaction comes while the robot still performs its answer to the last. It is
+// kept and performed as soon as that answer ends; a late revision of the current interaction
+// (its segment starting where this one did) is dropped.
+TEST(FirmwareLoopTick, TheNextInteractionDecidedDuringAPrimitiveFollowsIt) {
+  SimStack stack(Motion::RightHandHighFive);
+  FirmwareLoop& loop = stack.loop();
+  const int first = interaction::motionLabel(Motion::RightHandHighFive);
+  const int revised = interaction::motionLabel(Motion::LeftHandHighFive);
+  const int next = interaction::motionLabel(Motion::HighTen);
+  const double firstDuration =
+      stack.references().primitives[static_cast<std::size_t>(first)].duration();
+  constexpr int kMaxChunks = 2000;
+  bool asked = false, revisionSent = false, nextSent = false;
+  std::int64_t firstDecidedNs = -1, playStartNs = -1;
+  Telemetry t;
+  std::uint64_t telemetrySeq = 0;
+  const auto decision = [&](int label, std::uint64_t id, std::int64_t now, std::int64_t start) {
+    Decision d;
+    d.kind = Decision::Kind::Act;
+    d.robotLabel = label;
+    d.decisionId = id;
+    d.decidedAtNs = now;
+    d.partnerStartNs = start;
+    stack.exchanges().decisions.publish(d);
+  };
+  for (int chunk = 0; chunk < kMaxChunks && loop.performed().size() < 2; ++chunk) {
+    stack.others(chunk);
+    const std::int64_t now = stack.nowNs();
+    const sv::State state = loop.supervisor().state();
+    if (!asked && state == sv::State::Idle)
+      asked = stack.requestMode(sv::EventType::RequestInteraction);
+    if (firstDecidedNs < 0 && state == sv::State::Interaction) {
+      decision(first, 1, now, now);
+      firstDecidedNs = now;
+    }
+    if (stack.exchanges().telemetryMirror.readLatest(t, telemetrySeq) && t.playing >= 0 &&
+        playStartNs < 0) {
+      playStartNs = now;
+    }
+    const double played = playStartNs < 0 ? -1.0 : static_cast<double>(now - playStartNs) * 1e-9;
+    if (!revisionSent && played > 2.2) {  // past the revision window: too late to switch
+      decision(revised, 2, now, firstDecidedNs + 300'000'000);
+      revisionSent = true;
+    }
+    if (!nextSent && played > 2.4) {
+      decision(next, 3, now, now - 500'000'000);
+      nextSent = true;
+    }
+    stack.run(chunk);
+  }
+  ASSERT_TRUE(nextSent);
+  ASSERT_EQ(loop.performed().size(), 2U);
+  const PerformedPrimitive& a = loop.performed()[0];
+  const PerformedPrimitive& b = loop.performed()[1];
+  EXPECT_EQ(a.robotLabel, first);
+  EXPECT_EQ(a.revisions, 0);
+  EXPECT_EQ(b.robotLabel, next);
+  const double gap = static_cast<double>(b.receivedAtNs - a.receivedAtNs) * 1e-9;
+  std::printf("the next primitive began %.3f s after the first (which lasts %.3f s)\n", gap,
+              firstDuration);
+  EXPECT_GE(gap, firstDuration);
+  EXPECT_LT(gap, firstDuration + 0.1);  // straight after, without the settle home
+  stack.expectRealTimeSafe();
+}
+
 // Teaching (sec. 4.3, learning by imitation): the robot imitates the person's live markers,
 // mapped onto it, and what the operator records between `record start` and `record stop` is
 // saved as a C3D demonstration; the tick stays free of allocations and locks throughout.

@@ -75,6 +75,54 @@ TEST(InteractionPrimitives, TheAnswerToARequestIsDecodedFromThePartnersRequest) 
   EXPECT_GT(d.margin, 0.0);
 }
 
+// A partner's Fist Hitting Request reads as the answer in part (its held fist looks like the
+// answer's strike), in learning by active involvement too. A partner starting with what reads
+// as the answer then decodes, alone, to "the robot requests": a robot standing at home has
+// requested nothing, and with the requests excluded it answers.
+TEST(InteractionPrimitives, ARobotThatRequestedNothingAnswersWhatReadsAsAnAnswer) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int request = motionLabel(Motion::FistHittingRequest);
+  const int answer = motionLabel(Motion::FistHittingAnswer);
+  std::vector<std::string> names;
+  std::vector<std::vector<Episode>> episodes;
+  for (const InteractionSpec& spec : paperInteractions()) {
+    names.push_back(spec.name);
+    episodes.emplace_back();
+    for (int k = 0; k < 6; ++k) {
+      for (const auto& [r, p] : spec.pairs) {
+        Episode e = episode(r, p, rng);
+        for (int& l : e.partner) {
+          if (l == request && u(rng) < 0.4) l = answer;  // the recognizer's confusion
+        }
+        episodes.back().push_back(e);
+      }
+    }
+  }
+  const InteractionLibrary lib =
+      InteractionLibrary::train(names, episodes, 12, motionLabel(Motion::HomePositioning));
+  ASSERT_EQ(lib.variantRobotAction().size(), lib.models().size());
+  const int home = motionLabel(Motion::HomePositioning);
+  std::vector<int> partner(8, home);
+  for (int t = 0; t < 12; ++t) partner.push_back(answer);
+  const InteractionDecision alone = lib.decide(partner);
+  EXPECT_EQ(lib.names()[static_cast<std::size_t>(alone.interaction)], "Fist Hitting");
+  EXPECT_EQ(alone.robotLabel, request);
+  const std::vector<std::uint8_t> requests = requestLabelMask();
+  const InteractionDecision answering = lib.decide(partner, requests);
+  EXPECT_EQ(lib.names()[static_cast<std::size_t>(answering.interaction)], "Fist Hitting");
+  EXPECT_EQ(answering.robotLabel, answer);
+  // A partner's request is answered as before.
+  std::vector<int> lowTen(8, home);
+  for (int t = 0; t < 12; ++t) lowTen.push_back(motionLabel(Motion::LowTenRequest));
+  EXPECT_EQ(lib.decide(lowTen, requests).robotLabel, motionLabel(Motion::LowTenAnswer));
+  int excluded = 0;
+  for (Motion m : mocap::interactionMotions()) excluded += isRequest(m) ? 1 : 0;
+  EXPECT_EQ(excluded, 4);
+  EXPECT_EQ(requests[static_cast<std::size_t>(request)], 1);
+  EXPECT_EQ(requests[static_cast<std::size_t>(answer)], 0);
+}
+
 TEST(InteractionPrimitives, BadInputIsRefusedByName) {
   std::mt19937 rng(3);
   Episode bad = episode(Motion::HighTen, Motion::HighTen, rng);

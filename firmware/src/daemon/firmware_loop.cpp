@@ -331,6 +331,7 @@ void FirmwareLoop::onStateEntry(State s, std::int64_t now) noexcept {
       }
       tared_ = true;
       playing_ = -1;
+      haveQueued_ = false;
       settling_ = false;
       qTarget_ = qMeasured_;
       if (s != State::Interaction) beginImitation();
@@ -347,6 +348,7 @@ void FirmwareLoop::onStateEntry(State s, std::int64_t now) noexcept {
       holdMarkers_ = kin_.markerPosition;
       stopStartNs_ = now;
       playing_ = -1;
+      haveQueued_ = false;
       break;
     default:
       break;

@@ -206,11 +206,26 @@ void FirmwareLoop::interaction(std::int64_t now) noexcept {
   // A revised decision early in a primitive (the recognizer read the partner's onset wrongly
   // and corrected itself) switches to the new primitive, blending from where the robot is.
   const bool early = playing_ >= 0 && seconds(now - playStartNs_) < options_.revisionSeconds;
-  if (fresh && (playing_ < 0 || (early && decision_.robotLabel != playing_))) {
+  // A revision of the interaction being answered, or the partner's next one, chained without
+  // returning home (sec. 6.4's short-cuts): the next when its segment begins well after this
+  // one's (a revision may move the start by a misread onset; no interaction motion is shorter
+  // than 2.5 s).
+  constexpr double kNextInteractionSeconds = 1.5;
+  const bool nextSegment =
+      playing_ >= 0 && !performed_.empty() &&
+      seconds(decision_.partnerStartNs - performed_.back().partnerStartNs) >
+          kNextInteractionSeconds;
+  if (fresh && (playing_ < 0 || (early && !nextSegment && decision_.robotLabel != playing_))) {
     lastDecisionId_ = decision_.decisionId;
     startPrimitive(decision_, now);
   } else if (fresh) {
-    lastDecisionId_ = decision_.decisionId;  // too late to change course: finish this one
+    // Too late to change course: this primitive is finished first; the next interaction's
+    // answer follows it straight away, the revisions of this one are dropped.
+    lastDecisionId_ = decision_.decisionId;
+    if (nextSegment) {
+      queued_ = decision_;
+      haveQueued_ = true;
+    }
   }
   ContactInputs& in = contactIn_;
   in.reshape = true;
@@ -263,9 +278,14 @@ void FirmwareLoop::interaction(std::int64_t now) noexcept {
     }
     if (t > ref.duration()) {
       playing_ = -1;
-      settling_ = true;
-      balancing_ = false;  // homing brings the legs home too
-      planHoming(qTarget_, now);
+      if (haveQueued_) {
+        haveQueued_ = false;
+        startPrimitive(queued_, now);  // blends from where this one ended; the legs balance on
+      } else {
+        settling_ = true;
+        balancing_ = false;  // homing brings the legs home too
+        planHoming(qTarget_, now);
+      }
     }
     return;
   }

@@ -27,6 +27,14 @@ Decision::Kind kindOf(interaction::StrategyDecision::Kind k) {
   return Decision::Kind::Rest;
 }
 
+// The partner starts every interaction while the robot stands at home: the robot answers and
+// never requests (TrackerOptions::excludedRobotActions).
+interaction::TrackerOptions answeringRobot() {
+  interaction::TrackerOptions o;
+  o.excludedRobotActions = interaction::requestLabelMask();
+  return o;
+}
+
 }  // namespace
 
 SymbolicLayer::SymbolicLayer(const mocap::MarkerSet& set,
@@ -41,7 +49,7 @@ SymbolicLayer::SymbolicLayer(const mocap::MarkerSet& set,
       features_(set),
       recognizer_(motions),
       rest_(set),
-      tracker_(interactions),
+      tracker_(interactions, answeringRobot()),
       positions_(set.markers.size(), Eigen::Vector3d::Zero()),
       visible_(set.markers.size(), 0),
       values_(static_cast<std::size_t>(features_.dims()), 0.0),

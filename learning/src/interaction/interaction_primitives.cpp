@@ -101,6 +101,7 @@ InteractionLibrary InteractionLibrary::train(const std::vector<std::string>& nam
       floorEmissions(m, options.emissionFloor);
       lib.models_.push_back(std::move(m));
       lib.variantOf_.push_back(static_cast<int>(i));
+      lib.robotActionOf_.push_back(action);
     }
   }
   double most = -1.0;
@@ -114,7 +115,8 @@ InteractionLibrary InteractionLibrary::train(const std::vector<std::string>& nam
   return lib;
 }
 
-InteractionDecision InteractionLibrary::decide(std::span<const int> partnerLabels) const {
+InteractionDecision InteractionLibrary::decide(
+    std::span<const int> partnerLabels, std::span<const std::uint8_t> excludedRobotActions) const {
   InteractionDecision d;
   const int T = static_cast<int>(partnerLabels.size());
   d.logLikelihoods = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(names_.size()),
@@ -135,6 +137,11 @@ InteractionDecision InteractionLibrary::decide(std::span<const int> partnerLabel
   std::vector<std::size_t> bestVariant(names_.size(), 0);
   for (std::size_t v = 0; v < models_.size(); ++v) {
     fwd.push_back(hmm::forward(models_[v], s));
+    const int action = robotActionOf_[v];
+    if (action >= 0 && static_cast<std::size_t>(action) < excludedRobotActions.size() &&
+        excludedRobotActions[static_cast<std::size_t>(action)] != 0) {
+      continue;
+    }
     const auto i = static_cast<Eigen::Index>(variantOf_[v]);
     if (fwd.back().logLikelihood > d.logLikelihoods[i]) {
       d.logLikelihoods[i] = fwd.back().logLikelihood;

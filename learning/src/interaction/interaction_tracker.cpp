@@ -62,7 +62,7 @@ InteractionDecision InteractionTracker::decideFrames(long from, long to) const {
   std::vector<int> window(static_cast<std::size_t>(options_.leadInFrames), lib_.homeLabel());
   window.insert(window.end(), action_.begin() + (from - actionStart_),
                 action_.begin() + (to - actionStart_));
-  return lib_.decide(window);
+  return lib_.decide(window, options_.excludedRobotActions);
 }
 
 InteractionTracker::WindowChoice InteractionTracker::bestWindow() const {

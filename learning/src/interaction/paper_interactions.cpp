@@ -35,6 +35,25 @@ Motion cooperativeAnswer(Motion m) noexcept {
   return Motion::HomePositioning;  // not an interaction motion: the partner stays at rest
 }
 
+bool isRequest(Motion m) noexcept {
+  switch (m) {
+    case Motion::LowTenRequest:
+    case Motion::RightHandLowFiveRequest:
+    case Motion::LeftHandLowFiveRequest:
+    case Motion::FistHittingRequest:
+      return true;
+    default:
+      return false;
+  }
+}
+
+std::vector<std::uint8_t> requestLabelMask() {
+  const std::vector<Motion>& all = mocap::interactionMotions();
+  std::vector<std::uint8_t> mask(all.size(), 0);
+  for (std::size_t l = 0; l < all.size(); ++l) mask[l] = isRequest(all[l]) ? 1 : 0;
+  return mask;
+}
+
 int motionLabel(Motion m) noexcept {
   const std::vector<Motion>& all = mocap::interactionMotions();
   const auto it = std::find(all.begin(), all.end(), m);

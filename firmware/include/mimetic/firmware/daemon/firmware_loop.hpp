@@ -86,8 +86,10 @@ struct LoopOptions {
   double ftCutoffHz = 10.0;    ///< low-pass of the wrist wrenches fed to the impedance; 0: none
   double settleSeconds = 1.0;  ///< back to home after a primitive
   double engageSeconds = 0.5;  ///< blend from the current posture into a primitive's targets
-  /// A revised decision within this long of a primitive's start replaces it [s].
-  double revisionSeconds = 1.0;
+  /// A revised decision within this long of a primitive's start replaces it [s]. A raised
+  /// hand reads as a low five for up to 1.2 s before the high five shows: over 3 x 17 minutes
+  /// (seeds 1-3) 1 s answered 329 of 349 cooperatively (94.3 %), 2 s 340 of 348 (97.7 %).
+  double revisionSeconds = 2.0;
   /// zeta the 50 ms thread designs the damping with (sent in each DampingRequest); 0: its own.
   double dampingRatio = 0.0;
 };
@@ -244,6 +246,10 @@ class FirmwareLoop final : public rt::TickHandler {
   bool settling_ = false;
   std::uint64_t lastDecisionId_ = 0;
   Decision decision_;
+  // A decision for the partner's next interaction that came while a primitive was still being
+  // performed (a short-cut): it starts when that one ends.
+  Decision queued_;
+  bool haveQueued_ = false;
   std::uint64_t decisionSeq_ = 0;
 
   // Mocap.

@@ -17,6 +17,7 @@
 // thread at the recognition rate).
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -73,12 +74,22 @@ class InteractionLibrary {
   /// robot label maximizes sum_j alpha_T(j) b_robot(l, j) over the labels other than Home
   /// (Home when the partner's last label is Home), the correspondence likewise (None only
   /// with a Home label). Throws std::invalid_argument for a label outside [0, labels).
-  InteractionDecision decide(std::span<const int> partnerLabels) const;
+  ///
+  /// `excludedRobotActions` (empty, or one byte per label; non-zero = excluded) leaves out the
+  /// variants whose robot action is such a label. Beyond the paper: a robot standing at home
+  /// has requested nothing, so the variants where the robot requests and the partner answers
+  /// cannot be what the partner is doing -- the partner is initiating (paper_interactions.hpp,
+  /// requestLabels()). Without it a Fist Hitting Request the recognizer reads as its answer
+  /// decodes to "the robot requests" and the robot answers a request with a request.
+  InteractionDecision decide(std::span<const int> partnerLabels,
+                             std::span<const std::uint8_t> excludedRobotActions = {}) const;
 
   /// One HMM per variant (role order) of an interaction; variantInteraction() maps them.
   const std::vector<hmm::DiscreteHmm>& models() const noexcept { return models_; }
   /// The interaction (index in names()) each model of models() belongs to.
   const std::vector<int>& variantInteraction() const noexcept { return variantOf_; }
+  /// The robot's action label of each model of models() (what its episodes had the robot do).
+  const std::vector<int>& variantRobotAction() const noexcept { return robotActionOf_; }
   const std::vector<std::string>& names() const noexcept { return names_; }
   int labels() const noexcept { return labels_; }
   int homeLabel() const noexcept { return home_; }
@@ -88,7 +99,8 @@ class InteractionLibrary {
  private:
   std::vector<std::string> names_;
   std::vector<hmm::DiscreteHmm> models_;
-  std::vector<int> variantOf_;  // per model: its interaction
+  std::vector<int> variantOf_;      // per model: its interaction
+  std::vector<int> robotActionOf_;  // per model: the robot's action label
   int labels_ = 0;
   int home_ = 0;
   int homeInteraction_ = 0;

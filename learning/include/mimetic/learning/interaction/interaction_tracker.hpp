@@ -47,6 +47,10 @@ struct TrackerOptions {
   int maxWindows = 8;
   /// Log-likelihood cost (nats) of explaining the frames as two interactions instead of one.
   double splitPenalty = 5.0;
+  /// Robot actions the decisions leave out (InteractionLibrary::decide; one byte per label,
+  /// non-zero = excluded; empty: none). The firmware, whose partner starts every interaction
+  /// while the robot stands at home, excludes the requests (requestLabelMask()).
+  std::vector<std::uint8_t> excludedRobotActions;
 };
 
 struct StrategyDecision {

@@ -6,6 +6,7 @@
 // Answer) and (Low Ten Answer, Low Ten Request). The hand correspondence is not listed: it is
 // measured (eq. 4, hand_correspondence.hpp) during learning by active involvement.
 
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -26,6 +27,14 @@ const std::vector<InteractionSpec>& paperInteractions();
 /// the request an answer presupposes, the same motion for the symmetric ones (High Ten, the
 /// high fives, Home Positioning).
 mocap::Motion cooperativeAnswer(mocap::Motion m) noexcept;
+
+/// Whether `m` asks the other side for an answer (Low Ten, the Low Fives, Fist Hitting): the
+/// motions only the initiator of an interaction performs.
+bool isRequest(mocap::Motion m) noexcept;
+
+/// One byte per label of mocap::interactionMotions(), 1 for the requests: what a robot that
+/// answers (the partner initiates) never performs (TrackerOptions::excludedRobotActions).
+std::vector<std::uint8_t> requestLabelMask();
 
 /// The label of a motion primitive: its index in mocap::interactionMotions() (-1 if absent).
 int motionLabel(mocap::Motion m) noexcept;
