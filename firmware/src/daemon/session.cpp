@@ -40,6 +40,25 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// The robot's answer to the partner's action: the primitive decided while the partner acted.
+const PerformedPrimitive* answerTo(const std::vector<PerformedPrimitive>& done,
+                                   const PartnerAction& a) {
+  for (const PerformedPrimitive& p : done) {
+    if (p.decidedAtNs >= a.startNs && p.decidedAtNs <= a.endNs) return &p;
+  }
+  return nullptr;
+}
+
+// Whether the palms touched in the simulated world between the answer's start and the end of
+// the partner's action (the world's contact, not the wrists' estimate).
+bool touchedInTheWorld(const SimulatedRobot& sim, const PerformedPrimitive& answer,
+                       const PartnerAction& a) {
+  for (std::int64_t c : sim.contactStarts()) {
+    if (c >= answer.receivedAtNs && c <= a.endNs) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 LoopParts loopParts(const SessionModels& models, hal::RobotIo& io, hal::MocapReceiver* mocap,
@@ -196,13 +215,7 @@ SessionReport reportSession(const SessionRecord& s) {
       if (a.endNs == 0) continue;  // still going when the session ended
       ++r.interactions;
       const int want = interaction::motionLabel(interaction::cooperativeAnswer(a.motion));
-      const PerformedPrimitive* answer = nullptr;
-      for (const PerformedPrimitive& p : done) {
-        if (p.decidedAtNs >= a.startNs && p.decidedAtNs <= a.endNs) {
-          answer = &p;
-          break;
-        }
-      }
+      const PerformedPrimitive* answer = answerTo(done, a);
       if (answer == nullptr) continue;
       ++r.decided;
       if (answer->robotLabel != want) continue;
@@ -215,12 +228,7 @@ SessionReport reportSession(const SessionRecord& s) {
       if (answer->contact) ++r.contacts;
       if (s.sim != nullptr) {
         if (r.worldContacts < 0) r.worldContacts = 0;
-        for (std::int64_t c : s.sim->contactStarts()) {
-          if (c >= answer->receivedAtNs && c <= a.endNs) {
-            ++r.worldContacts;
-            break;
-          }
-        }
+        if (touchedInTheWorld(*s.sim, *answer, a)) ++r.worldContacts;
       }
       r.peakForceMax = std::max(r.peakForceMax, answer->peakForceN);
       closest.push_back(answer->closestPalmM);
@@ -331,24 +339,21 @@ SessionReport reportSession(const SessionRecord& s) {
     rt::writeFileAtomically(fs::path(s.outDir) / "summary.txt", text.str());
     if (s.partner != nullptr) {
       std::string csv =
-          "motion,start_s,end_s,answered_label,right,contact,peak_force_n,closest_palm_m\n";
+          "motion,start_s,end_s,answered_label,right,contact,touched,peak_force_n,"
+          "closest_palm_m\n";
       for (const PartnerAction& a : s.partner->actions()) {
         if (a.endNs == 0) continue;
-        const PerformedPrimitive* answer = nullptr;
-        for (const PerformedPrimitive& p : s.loop.performed()) {
-          if (p.decidedAtNs >= a.startNs && p.decidedAtNs <= a.endNs) {
-            answer = &p;
-            break;
-          }
-        }
+        const PerformedPrimitive* answer = answerTo(s.loop.performed(), a);
+        const int touched =
+            answer != nullptr && s.sim != nullptr ? touchedInTheWorld(*s.sim, *answer, a) : -1;
         char buf[256];
         std::snprintf(
-            buf, sizeof buf, "%s,%.3f,%.3f,%d,%d,%d,%.2f,%.4f\n", mocap::motionName(a.motion),
+            buf, sizeof buf, "%s,%.3f,%.3f,%d,%d,%d,%d,%.2f,%.4f\n", mocap::motionName(a.motion),
             static_cast<double>(a.startNs - s.startNs) * 1e-9,
             static_cast<double>(a.endNs - s.startNs) * 1e-9, answer ? answer->robotLabel : -1,
             answer && answer->robotLabel ==
                           interaction::motionLabel(interaction::cooperativeAnswer(a.motion)),
-            answer && answer->contact, answer ? answer->peakForceN : 0.0,
+            answer && answer->contact, touched, answer ? answer->peakForceN : 0.0,
             answer ? answer->closestPalmM : 0.0);
         csv += buf;
       }
