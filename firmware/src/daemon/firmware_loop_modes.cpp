@@ -211,10 +211,9 @@ void FirmwareLoop::interaction(std::int64_t now) noexcept {
   // one's (a revision may move the start by a misread onset; no interaction motion is shorter
   // than 2.5 s).
   constexpr double kNextInteractionSeconds = 1.5;
-  const bool nextSegment =
-      playing_ >= 0 && !performed_.empty() &&
-      seconds(decision_.partnerStartNs - performed_.back().partnerStartNs) >
-          kNextInteractionSeconds;
+  const bool nextSegment = playing_ >= 0 && !performed_.empty() &&
+                           seconds(decision_.partnerStartNs - performed_.back().partnerStartNs) >
+                               kNextInteractionSeconds;
   if (fresh && (playing_ < 0 || (early && !nextSegment && decision_.robotLabel != playing_))) {
     lastDecisionId_ = decision_.decisionId;
     startPrimitive(decision_, now);
