@@ -1,8 +1,10 @@
 #pragma once
 // Label-level fixtures of the interaction tests: episodes as learning by active involvement
 // yields them (random timing, a few misrecognized partner frames) and a library trained on them.
+#include <functional>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mimetic/learning/interaction/active_involvement.hpp"
@@ -44,7 +46,9 @@ inline Episode episode(Motion robot, Motion partner, std::mt19937& rng, double e
   return e;
 }
 
-inline InteractionLibrary trainedLibrary(unsigned seed = 1) {
+// `alter` may change each episode before training (a recognizer's confusion, say).
+inline InteractionLibrary trainedLibrary(
+    unsigned seed = 1, const std::function<void(Episode&, std::mt19937&)>& alter = {}) {
   std::mt19937 rng(seed);
   std::vector<std::string> names;
   std::vector<std::vector<Episode>> episodes;
@@ -52,7 +56,11 @@ inline InteractionLibrary trainedLibrary(unsigned seed = 1) {
     names.push_back(spec.name);
     episodes.emplace_back();
     for (int k = 0; k < 6; ++k) {
-      for (const auto& [r, p] : spec.pairs) episodes.back().push_back(episode(r, p, rng));
+      for (const auto& [r, p] : spec.pairs) {
+        Episode e = episode(r, p, rng);
+        if (alter) alter(e, rng);
+        episodes.back().push_back(std::move(e));
+      }
     }
   }
   return InteractionLibrary::train(names, episodes, 12, motionLabel(Motion::HomePositioning));

@@ -80,27 +80,14 @@ TEST(InteractionPrimitives, TheAnswerToARequestIsDecodedFromThePartnersRequest) 
 // as the answer then decodes, alone, to "the robot requests": a robot standing at home has
 // requested nothing, and with the requests excluded it answers.
 TEST(InteractionPrimitives, ARobotThatRequestedNothingAnswersWhatReadsAsAnAnswer) {
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
   const int request = motionLabel(Motion::FistHittingRequest);
   const int answer = motionLabel(Motion::FistHittingAnswer);
-  std::vector<std::string> names;
-  std::vector<std::vector<Episode>> episodes;
-  for (const InteractionSpec& spec : paperInteractions()) {
-    names.push_back(spec.name);
-    episodes.emplace_back();
-    for (int k = 0; k < 6; ++k) {
-      for (const auto& [r, p] : spec.pairs) {
-        Episode e = episode(r, p, rng);
-        for (int& l : e.partner) {
-          if (l == request && u(rng) < 0.4) l = answer;  // the recognizer's confusion
-        }
-        episodes.back().push_back(e);
-      }
+  const InteractionLibrary lib = trainedLibrary(7, [&](Episode& e, std::mt19937& rng) {
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int& l : e.partner) {
+      if (l == request && u(rng) < 0.4) l = answer;  // the recognizer's confusion
     }
-  }
-  const InteractionLibrary lib =
-      InteractionLibrary::train(names, episodes, 12, motionLabel(Motion::HomePositioning));
+  });
   ASSERT_EQ(lib.variantRobotAction().size(), lib.models().size());
   const int home = motionLabel(Motion::HomePositioning);
   std::vector<int> partner(8, home);
