@@ -1,5 +1,4 @@
 #include "mimetic/firmware/daemon/simulation.hpp"
-#include "mimetic/firmware/rt/tick_clock.hpp"
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -12,6 +11,7 @@
 #include <ctime>
 
 #include "mimetic/control/balancer.hpp"
+#include "mimetic/firmware/rt/tick_clock.hpp"
 #include "mimetic/hal/mocap_stream.hpp"
 #include "mimetic/learning/interaction/paper_interactions.hpp"
 #include "mimetic/learning/mocap/synthetic_human.hpp"

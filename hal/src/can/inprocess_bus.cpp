@@ -94,10 +94,7 @@ bool InProcessChannel::accept(const CanFrame& frame, bool own) noexcept {
 }
 
 bool InProcessChannel::doSend(const CanFrame& frame, std::error_code& ec) noexcept {
-  ec = validateForSend(frame, config_.fd);
-  if (ec) return false;
-  bus_.deliver(this, frame);
-  return true;
+  return doSendBatch(std::span<const CanFrame>(&frame, 1), ec) == 1;
 }
 
 std::size_t InProcessChannel::doSendBatch(std::span<const CanFrame> frames,
@@ -129,16 +126,9 @@ std::size_t InProcessChannel::doReceiveBatch(std::span<CanFrame> frames,
 }
 
 bool InProcessChannel::doReceive(CanFrame& frame, std::error_code& ec) noexcept {
-  const std::lock_guard lock(bus_.mutex_);
-  if (count_ == 0) {
-    ec = std::make_error_code(std::errc::operation_would_block);
-    return false;
-  }
-  frame = ring_[head_];
-  head_ = (head_ + 1) % ring_.size();
-  --count_;
-  ec.clear();
-  return true;
+  if (doReceiveBatch(std::span<CanFrame>(&frame, 1), ec) == 1) return true;
+  ec = std::make_error_code(std::errc::operation_would_block);
+  return false;
 }
 
 }  // namespace mimetic::hal::can

@@ -133,18 +133,18 @@ InteractionDecision InteractionLibrary::decide(
     s.symbols(kPartnerStream, t) = l;  // the robot stream and the correspondence stay missing
   }
   // (eq. 5) per variant; an interaction scores as its best variant.
-  std::vector<hmm::ForwardResult> fwd;
+  std::vector<hmm::ForwardResult> fwd(models_.size());  // excluded variants stay empty
   std::vector<std::size_t> bestVariant(names_.size(), 0);
   for (std::size_t v = 0; v < models_.size(); ++v) {
-    fwd.push_back(hmm::forward(models_[v], s));
     const int action = robotActionOf_[v];
     if (action >= 0 && static_cast<std::size_t>(action) < excludedRobotActions.size() &&
         excludedRobotActions[static_cast<std::size_t>(action)] != 0) {
       continue;
     }
+    fwd[v] = hmm::forward(models_[v], s);
     const auto i = static_cast<Eigen::Index>(variantOf_[v]);
-    if (fwd.back().logLikelihood > d.logLikelihoods[i]) {
-      d.logLikelihoods[i] = fwd.back().logLikelihood;
+    if (fwd[v].logLikelihood > d.logLikelihoods[i]) {
+      d.logLikelihoods[i] = fwd[v].logLikelihood;
       bestVariant[static_cast<std::size_t>(i)] = v;
     }
   }
