@@ -41,9 +41,21 @@ void ContactMotionController::reset(const Eigen::VectorXd& q, const Pose& base) 
   tau_.setZero();
 }
 
+PartnerHand ContactMotionController::partnerSeenByTheVirtualRobot(
+    const PartnerHand& p, const ContactInputs& in) const noexcept {
+  if (!in.haveRealBase || !p.valid) return p;
+  const Pose toVirtual = markers_.state().base * in.realBase.inverse();
+  PartnerHand seen = p;
+  seen.palm = toVirtual * p.palm;
+  seen.velocity = toVirtual.R * p.velocity;
+  seen.wristA = toVirtual * p.wristA;
+  seen.wristB = toVirtual * p.wristB;
+  return seen;
+}
+
 void ContactMotionController::reshapeHand(Side side, const ContactInputs& in, double dt) noexcept {
   const auto k = static_cast<std::size_t>(side);
-  const PartnerHand& p = in.partner[k];
+  const PartnerHand p = partnerSeenByTheVirtualRobot(in.partner[k], in);
   HandSpringCommand& h = hands_[k];
   h = {};
   const double delta = in.reshape && p.valid

@@ -1,10 +1,11 @@
 // The per-tick contact controller (contact_motion.hpp) on the default robot: it holds still on
 // its own home markers, reaches a partner's palm with the hand spring when contact is expected
-// (and not when it is not), turns a wrist force into a compliant deviation of q_c (none without
-// the soft impedance), and neither
-// the tick nor the damping design allocates.
+// (and not when it is not), where the palm is relative to the real base, turns a wrist force into a
+// compliant deviation of q_c (none without the soft impedance), and neither the tick nor the
+// damping design allocates.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <vector>
 
 #include "alloc_guard.hpp"
@@ -87,6 +88,38 @@ TEST(ContactMotion, TheHandSpringReachesThePartnersPalmOnlyWhenContactIsExpected
   none.run(in, 1500);
   EXPECT_DOUBLE_EQ(none.controller.delta(Side::Right), 0.0);
   EXPECT_LT((none.palm(Side::Right) - start).norm(), 0.01);
+}
+
+// The marker controller's floating base turns and rises to reach; the legs realize only part
+// of that. The joints put the hand where it is relative to the real base, so that is where the
+// partner's palm must be met.
+TEST(ContactMotion, ThePartnersPalmIsMetRelativeToTheRealBase) {
+  Rig told, untold;
+  Pose real = told.base;  // the real base: turned 0.25 rad and 2 cm lower than the virtual one
+  real.R = Eigen::AngleAxisd(-0.25, Eigen::Vector3d::UnitZ()).toRotationMatrix() * real.R;
+  real.p.z() -= 0.02;
+  const Pose virtualToReal = real * told.base.inverse();
+  ContactInputs in;
+  PartnerHand& p = in.partner[0];
+  p.valid = true;
+  p.palm = virtualToReal * (told.palm(Side::Right) + Eigen::Vector3d(0.15, 0.0, 0.05));
+  p.wristA = p.palm + Eigen::Vector3d(0.0, 0.03, -0.08);
+  p.wristB = p.palm + Eigen::Vector3d(0.0, -0.03, -0.08);
+  in.expectedDistance[0] = 0.0;
+  const auto realPalm = [&](Rig& r) {
+    forwardKinematics(r.robot, r.kin, real, r.controller.commanded());
+    return r.kin.linkPose[static_cast<std::size_t>(r.robot.hands[0].link)].p;
+  };
+  untold.run(in, 1500);
+  const double missed = (realPalm(untold) - p.palm).norm();
+  in.haveRealBase = true;
+  in.realBase = real;
+  told.run(in, 1500);
+  const double met = (realPalm(told) - p.palm).norm();
+  std::printf("  real palm from the partner's: %.3f m told the real base, %.3f m not\n", met,
+              missed);
+  EXPECT_LT(met, 0.06);  // at the palm (contact radius 0.04 m, preload 0.01 m)
+  EXPECT_GT(missed, 0.075);
 }
 
 TEST(ContactMotion, AWristForceMakesQcGiveWay) {

@@ -229,6 +229,10 @@ void FirmwareLoop::interaction(std::int64_t now) noexcept {
   ContactInputs& in = contactIn_;
   in.reshape = true;
   in.compliant = supervisor_.commands().softImpedance;
+  // The partner's hand is met relative to the base where it stands (base0_, as the closest
+  // palm below; the simulated plant holds its base there).
+  in.haveRealBase = true;
+  in.realBase = base0_;
   filterWrenches(in);
   if (playing_ >= 0) {
     const PrimitiveReference& ref =

@@ -117,9 +117,11 @@ LoopOptions loopOptionsOf(const DaemonConfig& c) {
   o.contact.dMin = c.contact.dMinM;
   o.contact.dFree = c.contact.dFreeM;
   o.contact.control = contactMarkerControl();
-  // Half the offline session's preload (high_five.hpp): the drives' lag lets the palm overshoot
-  // the goal, and the preload sets the static force (2000 N/m x 5 mm = 10 N on the partner).
-  o.contact.preload = 0.005;
+  // Twice the offline session's preload (high_five.hpp): the drives' lag leaves the real palm
+  // short of the commanded one (at 5 mm, the robot stopped outside the contact radius on 1 in
+  // 4 held palms). Once the palms touch, the wrist force, not the preload, stops the closing
+  // (HandApproachParams::desiredForce), so the deeper aim does not press harder.
+  o.contact.preload = 0.02;
   o.labToRobot.R =
       Eigen::AngleAxisd(c.mocap.labToRobot.yawDeg * M_PI / 180.0, Eigen::Vector3d::UnitZ())
           .toRotationMatrix();

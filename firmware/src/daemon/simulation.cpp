@@ -6,8 +6,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <ctime>
 
 #include "mimetic/control/balancer.hpp"
@@ -157,14 +155,6 @@ void SimulatedRobot::step(std::int64_t nowNs) noexcept {
     if (depth > peakDepth_) {
       peakDepth_ = depth;
       peakDepthNs_ = nowNs;
-      if (std::getenv("MIMETIC_DEBUG_CONTACT") != nullptr && depth > 0.02) {
-        const Eigen::Vector3d* palm = plant_->palm(side == 0 ? right_ : left_);
-        std::fprintf(
-            stderr,
-            "depth %.4f at %lld palm %.3f %.3f %.3f partner r %.3f %.3f %.3f l %.3f %.3f %.3f\n",
-            depth, static_cast<long long>(nowNs), palm->x(), palm->y(), palm->z(), palms_.p[0][0],
-            palms_.p[0][1], palms_.p[0][2], palms_.p[1][0], palms_.p[1][1], palms_.p[1][2]);
-      }
     }
   }
   if (touching && !inContact_ && contactStarts_.size() < contactStarts_.capacity()) {

@@ -22,6 +22,8 @@ using mocap::Motion;
 
 constexpr double kDt = 0.002;
 constexpr int kDampingPeriod = 25;  // the 50 ms thread
+// A palm slower than this fraction of its path's top speed is holding still.
+constexpr double kHoldSpeedFraction = 0.15;
 
 // The robot's targets: the demonstration retargeted (sec. 3.1).
 mocap::MarkerSequence retargeted(const mocap::MarkerSequence& demo, const mocap::MarkerSet& set,
@@ -97,6 +99,42 @@ std::array<std::vector<Eigen::Vector3d>, 2> freePalms(const RobotModel& robot,
   return palms;
 }
 
+// The frame at which a palm path meets the partner's: the middle of the last time it holds
+// still away from home (a high five's top, where a slap or a fist strike lands). Not the
+// farthest reach: a slap raises the hand well above where it lands on the partner's palm.
+// Falls back to the farthest reach for a path that never holds still.
+int meetingFrame(const std::vector<Eigen::Vector3d>& path, double rateHz) {
+  const int n = static_cast<int>(path.size());
+  if (n < 3) return 0;
+  const auto at = [&](int f) -> const Eigen::Vector3d& {
+    return path[static_cast<std::size_t>(f)];
+  };
+  std::vector<double> speed(static_cast<std::size_t>(n), 0.0);
+  double fastest = 0.0, farthest = 0.0;
+  int farthestFrame = 0;
+  for (int f = 1; f + 1 < n; ++f) {
+    speed[static_cast<std::size_t>(f)] = 0.5 * rateHz * (at(f + 1) - at(f - 1)).norm();
+    fastest = std::max(fastest, speed[static_cast<std::size_t>(f)]);
+  }
+  for (int f = 0; f < n; ++f) {
+    const double d = (at(f) - at(0)).norm();
+    if (d > farthest) {
+      farthest = d;
+      farthestFrame = f;
+    }
+  }
+  const auto holding = [&](int f) {
+    return (at(f) - at(0)).norm() > 0.5 * farthest &&
+           speed[static_cast<std::size_t>(f)] < kHoldSpeedFraction * fastest;
+  };
+  int last = n - 2;
+  while (last > 0 && !holding(last)) --last;
+  if (last <= 0) return farthestFrame;
+  int first = last;
+  while (first > 1 && holding(first - 1)) --first;
+  return (first + last) / 2;
+}
+
 }  // namespace
 
 void PrimitiveReference::targetsAt(double t, Eigen::Ref<Eigen::Matrix3Xd> out,
@@ -145,20 +183,13 @@ PrimitiveReferences buildPrimitiveReferences(const RobotModel& robot, const moca
         interaction::cleanPerformance(interaction::cooperativeAnswer(m), options.partnerSeed, set);
     // Which robot hands meet which of the partner's: both for the two-handed (opposite)
     // interactions, else the robot hand that reaches farthest with the partner's same hand.
-    const auto reachOf = [](const std::vector<Eigen::Vector3d>& path, int& frame) {
-      double most = -1.0;
-      for (int f = 0; f < static_cast<int>(path.size()); ++f) {
-        const double d = (path[static_cast<std::size_t>(f)] - path.front()).norm();
-        if (d > most) {
-          most = d;
-          frame = f;
-        }
-      }
+    const auto reachOf = [](const std::vector<Eigen::Vector3d>& path) {
+      double most = 0.0;
+      for (const Eigen::Vector3d& p : path) most = std::max(most, (p - path.front()).norm());
       return most;
     };
-    int rightPeak = 0, leftPeak = 0;
-    const double rightReach = reachOf(palms[0], rightPeak);
-    const double leftReach = reachOf(palms[1], leftPeak);
+    const double rightReach = reachOf(palms[0]);
+    const double leftReach = reachOf(palms[1]);
     const bool both = c == interaction::Correspondence::Opposite;
     if (both) {
       r.partnerHand = {1, 0};
@@ -167,9 +198,19 @@ PrimitiveReferences buildPrimitiveReferences(const RobotModel& robot, const moca
     } else {
       r.partnerHand = {-1, 1};
     }
-    const int robotPeak =
-        both ? (rightPeak + leftPeak) / 2 : (r.partnerHand[0] >= 0 ? rightPeak : leftPeak);
-    // The partner's peak: its meeting hands' farthest reach in its own recording.
+    // The meeting: where the robot's meeting hands (their midpoint) and the partner's hold.
+    std::vector<Eigen::Vector3d> robotPath;
+    for (std::size_t f = 0; f < palms[0].size(); ++f) {
+      Eigen::Vector3d p = Eigen::Vector3d::Zero();
+      int n = 0;
+      for (std::size_t side = 0; side < 2; ++side) {
+        if (r.partnerHand[side] < 0) continue;
+        p += palms[side][f];
+        ++n;
+      }
+      robotPath.push_back(p / n);
+    }
+    const int robotPeak = meetingFrame(robotPath, r.rateHz);
     std::vector<Eigen::Vector3d> partnerPath;
     for (int f = 0; f < partner.frameCount(); ++f) {
       Eigen::Vector3d p = Eigen::Vector3d::Zero();
@@ -182,17 +223,9 @@ PrimitiveReferences buildPrimitiveReferences(const RobotModel& robot, const moca
       }
       partnerPath.push_back(p / n);
     }
-    int partnerPeak = 0;
-    reachOf(partnerPath, partnerPeak);
-    // Place it so the meeting palms (their midpoint) touch at the peaks, the partner in front.
-    Eigen::Vector3d robotMeet = Eigen::Vector3d::Zero();
-    int n = 0;
-    for (int side = 0; side < 2; ++side) {
-      if (r.partnerHand[static_cast<std::size_t>(side)] < 0) continue;
-      robotMeet += palms[static_cast<std::size_t>(side)][static_cast<std::size_t>(robotPeak)];
-      ++n;
-    }
-    robotMeet /= n;
+    const int partnerPeak = meetingFrame(partnerPath, partner.rateHz);
+    // Place it so the meeting palms touch at the meeting frames, the partner in front.
+    const Eigen::Vector3d& robotMeet = robotPath[static_cast<std::size_t>(robotPeak)];
     r.partnerPlace.p = robotMeet + options.contact.contactRadius * Eigen::Vector3d::UnitX() -
                        turn.R * partnerPath[static_cast<std::size_t>(partnerPeak)];
     const mocap::MarkerSequence placed = contact_detail::transformed(partner, r.partnerPlace);

@@ -42,8 +42,11 @@ void highFive(BodyPose& p, int side, double e) {
   arm(p, side, 2.4 * e, 0.2 * e, 0.0, 0.3 * e, -0.4 * e);
 }
 
-void lowFiveRequest(BodyPose& p, int side, double e) {
-  arm(p, side, 0.25 * e, 0.1 * e, -0.7 * e, 1.0 * e);
+// The palm held up in front, waiting for the partner's slap. `turnOut` rotates the forearm
+// out: one hand is offered to the side, two (the low ten) about shoulder width apart, where
+// a partner's two-handed slap lands.
+void lowFiveRequest(BodyPose& p, int side, double e, double turnOut = 0.7) {
+  arm(p, side, 0.25 * e, 0.1 * e, -turnOut * e, 1.0 * e);
 }
 
 // Raise the hand, slap it down onto the partner's, return.
@@ -158,8 +161,8 @@ BodyPose motionPose(Motion m, double s, double amplitude, double heightScale) {
       highFive(p, 1, e);
       break;
     case Motion::LowTenRequest:
-      lowFiveRequest(p, 0, e);
-      lowFiveRequest(p, 1, e);
+      lowFiveRequest(p, 0, e, 0.3);
+      lowFiveRequest(p, 1, e, 0.3);
       p.q[kSpinePitch] = 0.10 * e;
       break;
     case Motion::LowTenAnswer:

@@ -56,6 +56,13 @@ struct ContactInputs {
   /// the external wrench is kept up to date either way.
   bool compliant = true;
   std::array<WristWrench, 2> measured{};  ///< wrist F/T readings, sensor frame (biased)
+  /// Where the robot's base really is (world), when known. The marker controller's floating
+  /// base moves (rises, turns) to reach its targets, and the legs realize only part of that
+  /// motion; the joints place the hand relative to the base. So the partner's hand is met
+  /// where it is relative to the real base: the virtual robot aims at that point seen from its
+  /// own base. Without it, the partner's hand is taken where the motion capture saw it.
+  bool haveRealBase = false;
+  Pose realBase;
 };
 
 class ContactMotionController {
@@ -86,6 +93,9 @@ class ContactMotionController {
 
  private:
   void reshapeHand(Side side, const ContactInputs& in, double dt) noexcept;
+  // The partner's hand `p` seen from the virtual robot (see ContactInputs::realBase).
+  PartnerHand partnerSeenByTheVirtualRobot(const PartnerHand& p,
+                                           const ContactInputs& in) const noexcept;
 
   const RobotModel& robot_;
   ContactMotionParams params_;
