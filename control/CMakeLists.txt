@@ -8,6 +8,7 @@ add_library(mimetic_control
   src/damping_design.cpp
   src/marker_controller.cpp
   src/balancer.cpp
+  src/standing_base.cpp
   src/impedance.cpp
   src/external_torque.cpp
   src/homing_trajectory.cpp

@@ -115,6 +115,7 @@ mimetic_add_test(test_control unit
   control/test_hand_spring.cpp
   control/test_homing.cpp
   control/test_contact_motion.cpp
+  control/test_standing_base.cpp
 )
 mimetic_add_test(test_loader unit
   loader/test_yaml_node.cpp

@@ -57,6 +57,7 @@ FirmwareLoop::FirmwareLoop(const LoopParts& parts, const LoopOptions& options)
   qTarget_ = qHome_;
   driveTargets_.assign(driveCoordinate_.size(), 0.0);
   base0_ = standingBasePose(robot, qHome_);
+  standing_ = std::make_unique<StandingBase>(robot, qHome_);
 
   const int nm = static_cast<int>(robot.markers.size());
   targets_.setZero(3, nm);

@@ -229,10 +229,6 @@ void FirmwareLoop::interaction(std::int64_t now) noexcept {
   ContactInputs& in = contactIn_;
   in.reshape = true;
   in.compliant = supervisor_.commands().softImpedance;
-  // The partner's hand is met relative to the base where it stands (base0_, as the closest
-  // palm below; the simulated plant holds its base there).
-  in.haveRealBase = true;
-  in.realBase = base0_;
   filterWrenches(in);
   if (playing_ >= 0) {
     const PrimitiveReference& ref =
@@ -245,6 +241,11 @@ void FirmwareLoop::interaction(std::int64_t now) noexcept {
       targets_.col(i) = startMarkers_.col(i) + blend * (targets_.col(i) - startMarkers_.col(i));
     }
     partnerHands(in);
+    // The partner's hand is met relative to the base where the legs hold it (their odometry
+    // on the measured joints; the drives lag the balancer's legs by up to 0.07 rad).
+    standing_->update(qMeasured_);
+    in.haveRealBase = true;
+    in.realBase = standing_->pose();
     for (int side = 0; side < 2; ++side) {
       const auto k = static_cast<std::size_t>(side);
       const double force =
@@ -270,13 +271,12 @@ void FirmwareLoop::interaction(std::int64_t now) noexcept {
     const double delta = std::max(contact_.delta(Side::Right), contact_.delta(Side::Left));
     if (lastForce_ > options_.contactForceN && delta > 0.5) p.contact = true;
     p.peakForceN = std::max(p.peakForceN, lastForce_);
-    forwardKinematics(parts_.robot, kin_, base0_, qMeasured_);
     for (int side = 0; side < 2; ++side) {
       if (!in.partner[static_cast<std::size_t>(side)].valid) continue;
       const Hand& h = parts_.robot.hands[static_cast<std::size_t>(side)];
-      const double d = (kin_.linkPose[static_cast<std::size_t>(h.link)].p -
-                        in.partner[static_cast<std::size_t>(side)].palm)
-                           .norm();
+      const Eigen::Vector3d palm =
+          in.realBase * standing_->kinematics().linkPose[static_cast<std::size_t>(h.link)].p;
+      const double d = (palm - in.partner[static_cast<std::size_t>(side)].palm).norm();
       p.closestPalmM = std::min(p.closestPalmM, d);
     }
     if (t > ref.duration()) {

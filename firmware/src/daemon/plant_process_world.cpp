@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "mimetic/control/balancer.hpp"
 #include "mimetic/firmware/rt/tick_clock.hpp"
 #include "mimetic/plant/control_socket.hpp"
 
@@ -12,17 +11,18 @@ namespace mimetic::firmware::daemon {
 
 PlantProcessWorld::PlantProcessWorld(hal::RobotIo& io, const RobotModel& robot,
                                      const PlantProcessOptions& options)
-    : io_(io), robot_(robot), options_(options), kin_(robot) {
+    : io_(io),
+      robot_(robot),
+      options_(options),
+      q_(robot.home.size() == robot.nq() ? robot.home : Eigen::VectorXd::Zero(robot.nq())),
+      kin_(robot),
+      base_(robot, q_) {
   for (const int fd : io.pollHandles()) waitSet_.push_back({fd, POLLIN, 0});
   for (const hal::bus::DriveSpec& d : io.config().drives) {
     const int c = robot.coordinateIndex(d.joint);
     if (c < 0) throw std::invalid_argument("drive '" + d.joint + "' is not a joint of the robot");
     driveCoordinate_.push_back(c);
   }
-  q_ = robot.home.size() == robot.nq() ? robot.home : Eigen::VectorXd::Zero(robot.nq());
-  // The plant's frame is the robot's base where it stands at home (as SimulatedRobot's).
-  base0_ = standingBasePose(robot, q_);
-  base0Inverse_ = base0_.inverse();
   lastError_.reserve(256);
 }
 
@@ -83,7 +83,8 @@ void PlantProcessWorld::updatePalms() noexcept {
     const hal::canopen::DriveFeedback& f = io_.feedback(d);
     if (f.received) q_[driveCoordinate_[d]] = f.position;
   }
-  forwardKinematics(robot_, kin_, base0_, q_);
+  base_.update(q_);
+  forwardKinematics(robot_, kin_, base_.pose(), q_);
   RobotPalms robot;
   for (int side = 0; side < 2; ++side) {
     const Hand& h = robot_.hands[static_cast<std::size_t>(side)];
@@ -97,10 +98,10 @@ void PlantProcessWorld::updatePalms() noexcept {
   partnerSeq_ = seq;
   for (int side = 0; side < 2; ++side) {
     const Eigen::Vector3d palm =
-        base0Inverse_ * Eigen::Vector3d::Map(robot.p[static_cast<std::size_t>(side)].data());
+        base_.inverse() * Eigen::Vector3d::Map(robot.p[static_cast<std::size_t>(side)].data());
     // Only a palm within reach of the robot's is a body (the others cannot touch it this
     // frame): most of the session no command is needed.
-    std::optional<Eigen::Vector3d> body = nearestPartnerPalm(palms, base0Inverse_, palm);
+    std::optional<Eigen::Vector3d> body = nearestPartnerPalm(palms, base_.inverse(), palm);
     if (body && (*body - palm).norm() > options_.bodyRangeM) body.reset();
     sendContact(side, body);
   }

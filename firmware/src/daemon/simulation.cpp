@@ -8,7 +8,6 @@
 #include <cmath>
 #include <ctime>
 
-#include "mimetic/control/balancer.hpp"
 #include "mimetic/firmware/rt/tick_clock.hpp"
 #include "mimetic/hal/mocap_stream.hpp"
 #include "mimetic/learning/interaction/paper_interactions.hpp"
@@ -49,20 +48,23 @@ Eigen::Vector3d palmOf(const mocap::MarkerSet& set, const std::vector<Eigen::Vec
          0.6 * (p[static_cast<std::size_t>(set.index(right ? "r_hand" : "l_hand"))] - wrist);
 }
 
+Eigen::VectorXd homeOf(const RobotModel& robot) {
+  return robot.home.size() == robot.nq() ? robot.home : Eigen::VectorXd::Zero(robot.nq());
+}
+
 }  // namespace
 
 // ---- the robot ----
 
 SimulatedRobot::SimulatedRobot(const hal::bus::CanConfig& can, const RobotModel& robot,
                                double initialOffsetRad)
-    : robot_(robot), can_(can) {
+    : robot_(robot), can_(can), base_(robot, homeOf(robot)) {
   for (const hal::bus::BusSpec& b : can_.buses) {
     buses_.push_back(std::make_unique<hal::can::InProcessBus>(b.name));
   }
   plant::PlantOptions o;
   o.robot = &robot;
-  const Eigen::VectorXd home =
-      robot.home.size() == robot.nq() ? robot.home : Eigen::VectorXd::Zero(robot.nq());
+  const Eigen::VectorXd home = homeOf(robot);
   for (const hal::bus::DriveSpec& d : can_.drives) {
     const int c = robot.coordinateIndex(d.joint);
     if (c < 0) continue;
@@ -82,8 +84,6 @@ SimulatedRobot::SimulatedRobot(const hal::bus::CanConfig& can, const RobotModel&
         throw std::invalid_argument("no bus '" + b.name + "'");
       },
       o);
-  base0_ = standingBasePose(robot, home);
-  base0Inverse_ = base0_.inverse();
   contactStarts_.reserve(100000);
 }
 
@@ -129,14 +129,14 @@ void SimulatedRobot::step(std::int64_t nowNs) noexcept {
       const Eigen::Vector3d* palm = plant_->palm(wrist);
       std::optional<plant::ContactBody> nearest;
       if (palm != nullptr) {
-        if (const auto c = nearestPartnerPalm(palms_, base0Inverse_, *palm)) {
+        if (const auto c = nearestPartnerPalm(palms_, base_.inverse(), *palm)) {
           nearest = plant::ContactBody{*c, radius_, stiffness_};
         }
       }
       for (int h = 0; h < 2; ++h) {
         if (!palms_.valid[static_cast<std::size_t>(h)]) continue;
         const Eigen::Vector3d c =
-            base0Inverse_ * Eigen::Vector3d::Map(palms_.p[static_cast<std::size_t>(h)].data());
+            base_.inverse() * Eigen::Vector3d::Map(palms_.p[static_cast<std::size_t>(h)].data());
         const auto k = static_cast<std::size_t>(2 * side) + static_cast<std::size_t>(h);
         if (seenCenter_[k]) largestJump_ = std::max(largestJump_, (c - previousCenter_[k]).norm());
         previousCenter_[k] = c;
@@ -148,6 +148,7 @@ void SimulatedRobot::step(std::int64_t nowNs) noexcept {
     }
   }
   plant_->poll(static_cast<std::uint64_t>(nowNs));
+  if (const Eigen::VectorXd* q = plant_->jointPositions()) base_.update(*q);
   bool touching = false;
   for (int side = 0; side < 2; ++side) {
     touching = touching || plant_->contactDepth(side == 0 ? right_ : left_) > 0.0;
@@ -166,7 +167,7 @@ void SimulatedRobot::step(std::int64_t nowNs) noexcept {
     for (int side = 0; side < 2; ++side) {
       const Eigen::Vector3d* palm = plant_->palm(side == 0 ? right_ : left_);
       if (palm == nullptr) continue;
-      Eigen::Vector3d::Map(r.p[static_cast<std::size_t>(side)].data()) = base0_ * *palm;
+      Eigen::Vector3d::Map(r.p[static_cast<std::size_t>(side)].data()) = base_.pose() * *palm;
     }
     robotPalms_.publish(r);
   }

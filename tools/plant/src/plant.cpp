@@ -218,6 +218,10 @@ const Eigen::Vector3d* Plant::palm(const std::string& wrist) const {
                                                                               : Side::Left);
 }
 
+const Eigen::VectorXd* Plant::jointPositions() const noexcept {
+  return model_ ? &model_->q : nullptr;
+}
+
 void Plant::poll(std::uint64_t nowNs) noexcept {
   for (std::size_t b = 0; b < buses_.size(); ++b) receiveBus(b, nowNs);
   runTimers(nowNs);

@@ -13,7 +13,6 @@
 // No stepping. Real-time safe after construction: fixed-size 6x6 algebra, no allocation.
 
 #include <Eigen/Core>
-#include <array>
 #include <cstdint>
 #include <vector>
 

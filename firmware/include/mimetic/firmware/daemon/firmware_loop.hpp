@@ -35,6 +35,7 @@
 #include "mimetic/control/contact_motion.hpp"
 #include "mimetic/control/homing_trajectory.hpp"
 #include "mimetic/control/kinematics.hpp"
+#include "mimetic/control/standing_base.hpp"
 #include "mimetic/firmware/daemon/demonstration_recorder.hpp"
 #include "mimetic/firmware/daemon/messages.hpp"
 #include "mimetic/firmware/rt/black_box.hpp"
@@ -222,6 +223,7 @@ class FirmwareLoop final : public rt::TickHandler {
   Eigen::VectorXd qMeasured_, qTarget_, qHome_, velocityLimits_;
   std::vector<double> driveTargets_;
   Pose base0_;
+  std::unique_ptr<StandingBase> standing_;  // the base where the measured legs put it
 
   // Controllers.
   HomingTrajectory homing_;

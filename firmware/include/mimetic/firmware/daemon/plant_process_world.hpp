@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "mimetic/control/kinematics.hpp"
+#include "mimetic/control/standing_base.hpp"
 #include "mimetic/firmware/daemon/simulation.hpp"
 #include "mimetic/hal/robot_io.hpp"
 
@@ -59,7 +60,7 @@ class PlantProcessWorld final : public WorldStep, public PartnerWorld {
   std::vector<int> driveCoordinate_;
   Eigen::VectorXd q_;
   KinematicsData kin_;
-  Pose base0_, base0Inverse_;
+  StandingBase base_;  // the plant's base, where its legs put it (the plant works in its frame)
   rt::LatestValue<PartnerPalms> partnerPalms_;
   rt::LatestValue<RobotPalms> robotPalms_;
   std::uint64_t partnerSeq_ = 0, steps_ = 0, incomplete_ = 0, commands_ = 0, errors_ = 0;

@@ -3,10 +3,11 @@
 //
 // SimulatedRobot: the robot's CAN devices (tools/plant: CiA 402 drives, ATI F/T sensors) on
 // in-process buses, stepped inside the loop's tick after the firmware's sends (WorldStep), with
-// the partner's palms as the contact bodies the wrist sensors feel. The in-process buses take a
-// mutex per frame (never contended: both ends run on the loop thread); that is the simulator's
-// transport, on the robot the HAL's SocketCAN path takes no lock. test_fw_loop measures the
-// firmware's share of the tick apart from the simulator's.
+// the partner's palms as the contact bodies the wrist sensors feel. Its base stands where its
+// legs put it, the soles where they stood (StandingBase): the balancer turns and lowers it. The
+// in-process buses take a mutex per frame (never contended: both ends run on the loop thread); that
+// is the simulator's transport, on the robot the HAL's SocketCAN path takes no lock. test_fw_loop
+// measures the firmware's share of the tick apart from the simulator's.
 //
 // SimulatedPartner (its own thread, real time): a synthetic person (learning/mocap) facing the
 // robot who starts interactions in random order -- the high ten, the high fives, and the
@@ -26,6 +27,7 @@
 #include <thread>
 #include <vector>
 
+#include "mimetic/control/standing_base.hpp"
 #include "mimetic/firmware/daemon/firmware_loop.hpp"
 #include "mimetic/hal/can/inprocess_bus.hpp"
 #include "mimetic/hal/udp_socket.hpp"
@@ -86,7 +88,7 @@ class SimulatedRobot final : public WorldStep, public PartnerWorld {
   hal::bus::CanConfig can_;
   std::vector<std::unique_ptr<hal::can::InProcessBus>> buses_;
   std::unique_ptr<plant::Plant> plant_;
-  Pose base0_, base0Inverse_;
+  StandingBase base_;  // the plant's base, where its legs put it (the plant works in its frame)
   rt::LatestValue<PartnerPalms> partnerPalms_;
   rt::LatestValue<RobotPalms> robotPalms_;
   std::uint64_t partnerSeq_ = 0;

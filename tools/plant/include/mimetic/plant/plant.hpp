@@ -99,6 +99,9 @@ class Plant {
   double contactDepth(const std::string& wrist) const;
   /// The hand's palm point in the base frame (nullptr without a robot).
   const Eigen::Vector3d* palm(const std::string& wrist) const;
+  /// Where the drives hold the joints, indexed like the robot's q (undriven joints at home);
+  /// nullptr without a robot.
+  const Eigen::VectorXd* jointPositions() const noexcept;
 
   // -- lookup (throw std::invalid_argument naming the name and listing the valid ones) --
   DriveEmulator& drive(const std::string& joint);
