@@ -113,6 +113,12 @@ void ContactMotionController::reshapeHand(Side side, const ContactInputs& in, do
 ControlStatus ContactMotionController::step(const Eigen::Ref<const Eigen::Matrix3Xd>& targets,
                                             std::span<const std::uint8_t> visible,
                                             const ContactInputs& in, double dt) noexcept {
+  // Where the real base is known, the simulated one stays near it (keepBaseNear).
+  if (in.haveRealBase) {
+    markers_.keepBaseNear(in.realBase.p,
+                          Eigen::Vector3d(params_.baseReachHorizontal, params_.baseReachHorizontal,
+                                          params_.baseReachVertical));
+  }
   // The touching robot is q_c at the marker controller's base.
   forwardKinematics(robot_, kin_, markers_.state().base, qc_);
   reshapeHand(Side::Right, in, dt);

@@ -385,4 +385,16 @@ ControlStatus MarkerController::update(const Eigen::Ref<const Eigen::Matrix3Xd>&
   return status;
 }
 
+void MarkerController::keepBaseNear(const Eigen::Vector3d& real,
+                                    const Eigen::Vector3d& reach) noexcept {
+  Eigen::Vector3d v = state_.base.R * state_.xi.head<3>();  // world linear velocity
+  for (int a = 0; a < 3; ++a) {
+    const double off = state_.base.p[a] - real[a];
+    if (std::abs(off) <= reach[a]) continue;
+    state_.base.p[a] = real[a] + std::copysign(reach[a], off);
+    if (v[a] * off > 0.0) v[a] = 0.0;
+  }
+  state_.xi.head<3>() = state_.base.R.transpose() * v;
+}
+
 }  // namespace mimetic

@@ -19,13 +19,13 @@ namespace {
 
 struct Rig {
   const RobotModel& robot = test::defaultRobot();
-  ContactMotionController controller{robot, ContactMotionParams{}};
+  ContactMotionController controller;
   MarkerDampingDesign damping{controller.markerController()};
   KinematicsData kin{robot};
   Eigen::Matrix3Xd home;
   std::vector<std::uint8_t> visible;
   Pose base;
-  Rig() {
+  explicit Rig(const ContactMotionParams& params = {}) : controller(robot, params) {
     base = standingBasePose(robot, robot.home);
     controller.reset(robot.home, base);
     forwardKinematics(robot, kin, base, robot.home);
@@ -120,6 +120,32 @@ TEST(ContactMotion, ThePartnersPalmIsMetRelativeToTheRealBase) {
               missed);
   EXPECT_LT(met, 0.06);  // at the palm (contact radius 0.04 m, preload 0.01 m)
   EXPECT_GT(missed, 0.075);
+}
+
+// The simulated base stays near the real one: reaching for a palm out of reach it would rise
+// after it (the target, seen from the simulated base, rises with it: 0.6 m in the firmware's
+// trace of a high ten with a tall partner). A real base 0.2 m lower and 0.5 m behind pulls it
+// to the bound on the first tick, and keeps it there.
+TEST(ContactMotion, TheSimulatedBaseStaysNearTheRealOne) {
+  Rig kept, free;
+  ContactInputs in;
+  kept.tare(in);
+  free.tare(in);
+  in.realBase = kept.base;
+  in.realBase.p += Eigen::Vector3d(-0.5, 0.0, -0.2);
+  ContactInputs told = in;
+  told.haveRealBase = true;
+  const ContactMotionParams& p = kept.controller.params();
+  const double tickMotion = p.control.maxBaseLinearVelocity * 0.002;  // the base's speed bound
+  for (int tick = 0; tick < 200; ++tick) {
+    kept.run(told, 1);
+    const Eigen::Vector3d off = kept.controller.equilibrium().base.p - in.realBase.p;
+    ASSERT_LE(std::abs(off.z()), p.baseReachVertical + tickMotion + 1e-9) << tick;
+    ASSERT_LE(std::abs(off.x()), p.baseReachHorizontal + tickMotion + 1e-9) << tick;
+  }
+  free.run(in, 200);  // not told where the real base is: it holds its own
+  EXPECT_LT((free.controller.equilibrium().base.p - free.base.p).norm(), 0.01);
+  EXPECT_TRUE(kept.controller.commanded().allFinite());
 }
 
 TEST(ContactMotion, AWristForceMakesQcGiveWay) {

@@ -287,6 +287,38 @@ TEST(MarkerController, MarkersReturningAfterAGapDoNotExceedVelocityLimits) {
   std::printf("peak joint speed after the gap: %.0f %% of its limit\n", 100 * worstRatio);
 }
 
+// All markers lifted 0.2 m: the floating base follows them up, unless kept near a real base;
+// on the bound it stops rising, and a motion back towards the real base is left alone.
+TEST(MarkerController, KeepBaseNearHoldsTheBaseOnItsBound) {
+  const RobotModel& m = robot();
+  MarkerController c(m, {});
+  std::mt19937 rng(7);
+  const Eigen::VectorXd q0 = reachablePosture(m, rng);
+  const std::vector<std::uint8_t> all(m.markers.size(), 1);
+  Eigen::Matrix3Xd lifted = markersAt(m, q0, Pose::identity());
+  lifted.row(2).array() += 0.2;
+  c.reset(q0, Pose::identity());
+  const Eigen::Vector3d reach(0.3, 0.3, 0.03);
+  double highest = 0.0;
+  for (int tick = 0; tick < 1000; ++tick) {
+    c.update(lifted, all, kDt);
+    c.keepBaseNear(Eigen::Vector3d::Zero(), reach);
+    highest = std::max(highest, c.state().base.p.z());
+    const Eigen::Vector3d v = c.state().base.R * c.state().xi.head<3>();
+    if (c.state().base.p.z() >= reach.z() - 1e-12) {
+      ASSERT_LE(v.z(), 1e-12) << tick;
+    }
+  }
+  EXPECT_NEAR(highest, reach.z(), 1e-12);
+  // Back down: the motion towards the real base is kept.
+  const Eigen::Matrix3Xd home = markersAt(m, q0, Pose::identity());
+  for (int tick = 0; tick < 1000; ++tick) {
+    c.update(home, all, kDt);
+    c.keepBaseNear(Eigen::Vector3d::Zero(), reach);
+  }
+  EXPECT_LT(std::abs(c.state().base.p.z()), 0.01);
+}
+
 TEST(MarkerController, UpdateAllocatesNothing) {
   const RobotModel& m = robot();
   MarkerController c(m, {});

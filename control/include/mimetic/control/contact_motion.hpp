@@ -31,6 +31,13 @@ struct ContactMotionParams {
   bool approachGuard = true;         ///< see HandSpringCommand::guard
   double releaseClearance = 0.02;    ///< [m] guard stop outside the palm when delta = 0
   bool wristSpring = true;           ///< see HandSpringCommand::wristTarget
+  /// [m] how far the marker controller's base may stray from the real base (when known, see
+  /// ContactInputs::realBase), horizontally and vertically. Reaching for a palm out of reach,
+  /// it rose 0.6 m unbounded (the legs cannot raise it) and walked 0.25 m off. Measured over
+  /// 3 x 17-minute experiments: 0.03 m vertically and 0.3 m horizontally lose no contact;
+  /// 0.15 m horizontally lost 5 of 338, 0.05 m 5 of 340.
+  double baseReachHorizontal = 0.3;
+  double baseReachVertical = 0.03;
   HandApproachParams approach;
   MarkerControllerParams control;
   ExternalTorqueParams externalTorque;

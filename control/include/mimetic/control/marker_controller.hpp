@@ -160,6 +160,12 @@ class MarkerController {
   }
   /// The generalized force of the last update (eq. 3 incl. damping and limits).
   const ControlVector& force() const noexcept { return force_; }
+  /// Beyond the paper: keeps the simulated base within `reach` [m] of `real` (world), between
+  /// ticks: beyond, it is put back on that bound and its velocity away from `real` is stopped.
+  /// The legs turn and lower a standing robot's base but cannot raise it past straight knees
+  /// or move it off the COG over the feet; a simulated base that goes there to reach an
+  /// unreachable target takes the robot's posture with it. Real-time safe.
+  void keepBaseNear(const Eigen::Vector3d& real, const Eigen::Vector3d& reach) noexcept;
 
  private:
   const RobotModel& model_;
