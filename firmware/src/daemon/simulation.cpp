@@ -263,9 +263,11 @@ void SimulatedPartner::run() {
 
   const auto planNext = [&](std::int64_t now) {
     restStart = now;
-    restUntil =
-        now + static_cast<std::int64_t>(
-                  (options_.shortcuts ? 0.0 : pick(options_.restMin, options_.restMax)) * 1e9);
+    // Chained interactions (short-cuts) follow one another without a rest; the first one
+    // begins after one, so the partner has stepped to where it is done.
+    const bool chained = options_.shortcuts && !actions_.empty();
+    restUntil = now + static_cast<std::int64_t>(
+                          (chained ? 0.0 : pick(options_.restMin, options_.restMax)) * 1e9);
     const Motion motion = starters()[std::min(
         starters().size() - 1,
         static_cast<std::size_t>(unit(rng_) * static_cast<double>(starters().size())))];
@@ -277,7 +279,7 @@ void SimulatedPartner::run() {
     const Eigen::Vector3d offset(pick(-options_.placeJitter, options_.placeJitter),
                                  pick(-options_.placeJitter, options_.placeJitter), 0.0);
     to.p += offset;
-    if (options_.shortcuts && !actions_.empty()) to = place;  // chained: no step, no rest
+    if (chained) to = place;  // no step either
     mocap::SynthesisOptions o = mocap::randomSubject(motion, ++performance);
     o.body = body;
     o.variation.labelSwapProbability = 0.0;
