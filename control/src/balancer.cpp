@@ -48,6 +48,7 @@ Eigen::Matrix<double, Rows, 6> baseColumnsWorld(const Eigen::Ref<const Eigen::Ma
 }  // namespace
 
 Pose standingBasePose(const RobotModel& model, const Eigen::VectorXd& q) {
+  if (model.legs[0].soleLink < 0 || model.legs[1].soleLink < 0) return Pose::identity();
   KinematicsData kin(model);
   forwardKinematics(model, kin, Pose::identity(), q);
   const Eigen::Vector3d mid =

@@ -59,6 +59,7 @@ TEST(StandingBase, ARobotWithoutLegsKeepsItsStance) {
   StandingBase s(m, m.home);
   s.update(q);
   EXPECT_LT((s.pose().p - s.stance().p).norm(), 1e-12);
+  EXPECT_LT(s.stance().p.norm(), 1e-12);  // standing nowhere: the base at the origin
 }
 
 TEST(StandingBase, TheUpdateAllocatesNothing) {

@@ -24,6 +24,7 @@
 #include <unistd.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
@@ -595,6 +596,16 @@ TEST(FirmwareLoopTick, AllocatesNothingAndTakesNoLockThroughAnInteraction) {
   std::printf("%s", transitions.c_str());
 
   stack.expectRealTimeSafe();
+  // The world's record: one deepest penetration per contact, each a real one.
+  const std::vector<double>& peaks = stack.world().contactPeakDepths();
+  ASSERT_EQ(peaks.size(), stack.world().contactStarts().size());
+  for (const double d : peaks) EXPECT_GT(d, 0.0);
+  std::printf("the world: %zu contacts, deepest %.4f m\n", peaks.size(),
+              stack.world().peakContactDepth());
+  if (!peaks.empty()) {
+    EXPECT_DOUBLE_EQ(*std::max_element(peaks.begin(), peaks.end()),
+                     stack.world().peakContactDepth());
+  }
   EXPECT_TRUE(entered(log, sv::State::Interaction)) << transitions;
   ASSERT_EQ(loop.performed().size(), 1U) << transitions;
   EXPECT_EQ(loop.performed().front().robotLabel, label);

@@ -59,6 +59,20 @@ bool touchedInTheWorld(const SimulatedRobot& sim, const PerformedPrimitive& answ
   return false;
 }
 
+// The simulated world's peak contact force [N] over the contacts that began in the same window.
+double worldPeakForce(const SimulatedRobot& sim, const PerformedPrimitive& answer,
+                      const PartnerAction& a) {
+  const std::vector<std::int64_t>& starts = sim.contactStarts();
+  const std::vector<double>& peaks = sim.contactPeakDepths();
+  double deepest = 0.0;
+  for (std::size_t i = 0; i < starts.size() && i < peaks.size(); ++i) {
+    if (starts[i] >= answer.receivedAtNs && starts[i] <= a.endNs) {
+      deepest = std::max(deepest, peaks[i]);
+    }
+  }
+  return sim.contactStiffness() * deepest;
+}
+
 }  // namespace
 
 LoopParts loopParts(const SessionModels& models, hal::RobotIo& io, hal::MocapReceiver* mocap,
@@ -117,11 +131,12 @@ LoopOptions loopOptionsOf(const DaemonConfig& c) {
   o.contact.dMin = c.contact.dMinM;
   o.contact.dFree = c.contact.dFreeM;
   o.contact.control = contactMarkerControl();
-  // Twice the offline session's preload (high_five.hpp): the drives' lag leaves the real palm
-  // short of the commanded one (at 5 mm, the robot stopped outside the contact radius on 1 in
-  // 4 held palms). Once the palms touch, the wrist force, not the preload, stops the closing
-  // (HandApproachParams::desiredForce), so the deeper aim does not press harder.
-  o.contact.preload = 0.02;
+  // The offline session's preload (high_five.hpp). The drives' lag leaves the real palm short
+  // of the commanded one, and once the palms touch the wrist force, not the preload, stops the
+  // closing (HandApproachParams::desiredForce). Measured, 17-minute experiment, seeds 1 and 3:
+  // 5 mm touched 20 of 26 held palms in 4 minutes; 10 mm touched 107 + 91, with the world's
+  // contact force above 50 N in 6 + 6 answers; 20 mm touched 109 + 95, above 50 N in 17 + 7.
+  o.contact.preload = 0.01;
   o.labToRobot.R =
       Eigen::AngleAxisd(c.mocap.labToRobot.yawDeg * M_PI / 180.0, Eigen::Vector3d::UnitZ())
           .toRotationMatrix();
@@ -229,8 +244,11 @@ SessionReport reportSession(const SessionRecord& s) {
       ++r.contactInteractions;
       if (answer->contact) ++r.contacts;
       if (s.sim != nullptr) {
-        if (r.worldContacts < 0) r.worldContacts = 0;
+        if (r.worldContacts < 0) r.worldContacts = r.worldOverLimit = 0;
         if (touchedInTheWorld(*s.sim, *answer, a)) ++r.worldContacts;
+        const double world = worldPeakForce(*s.sim, *answer, a);
+        r.worldPeakForceMax = std::max(r.worldPeakForceMax, world);
+        if (world > s.config.contact.forceLimitN) ++r.worldOverLimit;
       }
       r.peakForceMax = std::max(r.peakForceMax, answer->peakForceN);
       closest.push_back(answer->closestPalmM);
@@ -317,9 +335,12 @@ SessionReport reportSession(const SessionRecord& s) {
        << "  symbolic layer CPU per mocap frame: " << r.symbolicCpuPerFrameUs << " us\n"
        << "  force back-offs (half the limit reached): " << s.loop.forceBackoffs() << "\n"
        << (s.sim != nullptr
-               ? "  simulated world: deepest palm penetration " +
+               ? "  simulated world: peak contact force of the cooperative answers " +
+                     std::to_string(r.worldPeakForceMax) + " N, over the limit in " +
+                     std::to_string(r.worldOverLimit) + "; deepest palm penetration " +
                      std::to_string(s.sim->peakContactDepth()) + " m (" +
-                     std::to_string(s.sim->peakContactDepth() * 2000.0) + " N at 2000 N/m) at " +
+                     std::to_string(s.sim->peakContactDepth() * s.sim->contactStiffness()) +
+                     " N at " + std::to_string(s.sim->contactStiffness()) + " N/m) at " +
                      std::to_string(static_cast<double>(s.sim->peakContactDepthNs() - s.startNs) *
                                     1e-9) +
                      " s; largest partner palm step " + std::to_string(s.sim->largestPalmJump()) +
@@ -342,21 +363,22 @@ SessionReport reportSession(const SessionRecord& s) {
     if (s.partner != nullptr) {
       std::string csv =
           "motion,start_s,end_s,answered_label,right,contact,touched,peak_force_n,"
-          "closest_palm_m\n";
+          "closest_palm_m,world_peak_force_n\n";
       for (const PartnerAction& a : s.partner->actions()) {
         if (a.endNs == 0) continue;
         const PerformedPrimitive* answer = answerTo(s.loop.performed(), a);
-        const int touched =
-            answer != nullptr && s.sim != nullptr ? touchedInTheWorld(*s.sim, *answer, a) : -1;
+        const bool inWorld = answer != nullptr && s.sim != nullptr;
+        const int touched = inWorld ? touchedInTheWorld(*s.sim, *answer, a) : -1;
+        const double world = inWorld ? worldPeakForce(*s.sim, *answer, a) : -1.0;
         char buf[256];
         std::snprintf(
-            buf, sizeof buf, "%s,%.3f,%.3f,%d,%d,%d,%d,%.2f,%.4f\n", mocap::motionName(a.motion),
-            static_cast<double>(a.startNs - s.startNs) * 1e-9,
+            buf, sizeof buf, "%s,%.3f,%.3f,%d,%d,%d,%d,%.2f,%.4f,%.2f\n",
+            mocap::motionName(a.motion), static_cast<double>(a.startNs - s.startNs) * 1e-9,
             static_cast<double>(a.endNs - s.startNs) * 1e-9, answer ? answer->robotLabel : -1,
             answer && answer->robotLabel ==
                           interaction::motionLabel(interaction::cooperativeAnswer(a.motion)),
             answer && answer->contact, touched, answer ? answer->peakForceN : 0.0,
-            answer ? answer->closestPalmM : 0.0);
+            answer ? answer->closestPalmM : 0.0, world);
         csv += buf;
       }
       rt::writeFileAtomically(fs::path(s.outDir) / "interactions.csv", csv);

@@ -85,6 +85,7 @@ SimulatedRobot::SimulatedRobot(const hal::bus::CanConfig& can, const RobotModel&
       },
       o);
   contactStarts_.reserve(100000);
+  contactPeaks_.reserve(100000);
 }
 
 SimulatedRobot::~SimulatedRobot() = default;
@@ -149,17 +150,22 @@ void SimulatedRobot::step(std::int64_t nowNs) noexcept {
   }
   plant_->poll(static_cast<std::uint64_t>(nowNs));
   if (const Eigen::VectorXd* q = plant_->jointPositions()) base_.update(*q);
-  bool touching = false;
+  double deepest = 0.0;
   for (int side = 0; side < 2; ++side) {
-    touching = touching || plant_->contactDepth(side == 0 ? right_ : left_) > 0.0;
     const double depth = plant_->contactDepth(side == 0 ? right_ : left_);
+    deepest = std::max(deepest, depth);
     if (depth > peakDepth_) {
       peakDepth_ = depth;
       peakDepthNs_ = nowNs;
     }
   }
+  const bool touching = deepest > 0.0;
   if (touching && !inContact_ && contactStarts_.size() < contactStarts_.capacity()) {
     contactStarts_.push_back(nowNs);  // reserved at construction: no allocation here
+    contactPeaks_.push_back(deepest);
+  } else if (touching && inContact_ && contactPeaks_.size() == contactStarts_.size() &&
+             !contactPeaks_.empty()) {
+    contactPeaks_.back() = std::max(contactPeaks_.back(), deepest);
   }
   inContact_ = touching;
   if (++steps_ % 5 == 0) {  // 10 ms: the partner looks at the robot's hands

@@ -66,7 +66,8 @@ struct BalanceRequest {
 BalanceRequest balanceRequestOf(const MarkerControlState& s) noexcept;
 
 /// The base pose that puts the soles of configuration q on the ground (z = 0) with their
-/// midpoint at the world origin, facing +x: the world frame of a standing robot.
+/// midpoint at the world origin, facing +x: the world frame of a standing robot. A robot
+/// without both sole links (Leg::soleLink) has its base at the origin.
 Pose standingBasePose(const RobotModel& model, const Eigen::VectorXd& q);
 
 class Balancer {

@@ -33,6 +33,10 @@ struct SessionReport {
   int contacts = 0;             ///< ... where a wrist felt the partner (the firmware's view)
   int worldContacts = -1;       ///< ... where the palms touched in the simulated world (-1: none)
   double peakForceMax = 0.0;    ///< [N] over all
+  /// [N] the simulated world's peak contact force (stiffness x deepest penetration) over the
+  /// cooperative answers, and in how many of them it exceeded the force limit (-1: no world).
+  double worldPeakForceMax = 0.0;
+  int worldOverLimit = -1;
   bool forceWithinLimit = true;
   double closestPalmMedian = 0.0;        ///< [m]
   double decisionLatencyMedianMs = 0.0;  ///< partner's motion onset -> decision (capture time)

@@ -80,6 +80,10 @@ class SimulatedRobot final : public WorldStep, public PartnerWorld {
   std::int64_t peakContactDepthNs() const noexcept { return peakDepthNs_; }
   /// When a robot palm entered a partner's palm (contact began), in order (ground truth).
   const std::vector<std::int64_t>& contactStarts() const noexcept { return contactStarts_; }
+  /// The deepest penetration of each of those contacts [m], in the same order.
+  const std::vector<double>& contactPeakDepths() const noexcept { return contactPeaks_; }
+  /// [N/m] the partner's palm: the force of a penetration is this times its depth.
+  double contactStiffness() const noexcept { return stiffness_; }
   /// The largest move of a partner palm between two of its frames [m] (a teleport check).
   double largestPalmJump() const noexcept { return largestJump_; }
 
@@ -98,6 +102,7 @@ class SimulatedRobot final : public WorldStep, public PartnerWorld {
   double peakDepth_ = 0.0;
   std::int64_t peakDepthNs_ = 0;
   std::vector<std::int64_t> contactStarts_;
+  std::vector<double> contactPeaks_;
   bool inContact_ = false;
   double largestJump_ = 0.0;
   std::array<bool, 4> seenCenter_{};
