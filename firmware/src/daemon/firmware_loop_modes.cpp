@@ -118,7 +118,11 @@ void FirmwareLoop::balance() noexcept {
   BalanceStats& b = balanceStats_;
   if (!balancing_) {
     qBalanced_ = qTarget_;
-    balancer_->reset(qBalanced_, base0_);
+    // At the base these legs stand the soles in (a primitive may begin before homing has
+    // brought the legs home): at base0_, bent legs put the soles, and so the COG target, up to
+    // 0.3 m from where they are, and balancing walked the base off after them.
+    standing_->update(qBalanced_);
+    balancer_->reset(qBalanced_, standing_->pose());
     balancing_ = true;
     balancedTicks_ = 0;
     b.initialCogErrorM =
