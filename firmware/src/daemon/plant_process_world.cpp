@@ -15,7 +15,6 @@ PlantProcessWorld::PlantProcessWorld(hal::RobotIo& io, const RobotModel& robot,
       robot_(robot),
       options_(options),
       q_(robot.home.size() == robot.nq() ? robot.home : Eigen::VectorXd::Zero(robot.nq())),
-      kin_(robot),
       base_(robot, q_) {
   for (const int fd : io.pollHandles()) waitSet_.push_back({fd, POLLIN, 0});
   for (const hal::bus::DriveSpec& d : io.config().drives) {
@@ -83,13 +82,12 @@ void PlantProcessWorld::updatePalms() noexcept {
     const hal::canopen::DriveFeedback& f = io_.feedback(d);
     if (f.received) q_[driveCoordinate_[d]] = f.position;
   }
-  base_.update(q_);
-  forwardKinematics(robot_, kin_, base_.pose(), q_);
+  base_.update(q_);  // its kinematics (base at the origin) place the palms too
   RobotPalms robot;
   for (int side = 0; side < 2; ++side) {
     const Hand& h = robot_.hands[static_cast<std::size_t>(side)];
     Eigen::Vector3d::Map(robot.p[static_cast<std::size_t>(side)].data()) =
-        kin_.linkPose[static_cast<std::size_t>(h.link)].p;
+        base_.pose() * base_.kinematics().linkPose[static_cast<std::size_t>(h.link)].p;
   }
   robotPalms_.publish(robot);
   PartnerPalms palms;

@@ -59,7 +59,6 @@ class PlantProcessWorld final : public WorldStep, public PartnerWorld {
   std::vector<pollfd> waitSet_;
   std::vector<int> driveCoordinate_;
   Eigen::VectorXd q_;
-  KinematicsData kin_;
   StandingBase base_;  // the plant's base, where its legs put it (the plant works in its frame)
   rt::LatestValue<PartnerPalms> partnerPalms_;
   rt::LatestValue<RobotPalms> robotPalms_;
