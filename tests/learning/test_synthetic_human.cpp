@@ -208,5 +208,25 @@ TEST(SyntheticHuman, BodyDiffersFromTheRobotAndScalesWithHeight) {
   EXPECT_EQ(human.markers.size(), 24u);
 }
 
+// A body moves between the samples: the simulated partner plays its clips slowed down near the
+// robot's palm, and a clip held at one frame then jumped to the next would push its palm 2.5 cm
+// at once into the robot's.
+TEST(MarkerSequence, PositionBetweenFramesIsLinearAndClampedAndSkipsHiddenSamples) {
+  MarkerSequence s;
+  s.rateHz = 100.0;
+  s.resize(3, 2);
+  s.set(0, 0, Eigen::Vector3d(0.0, 0.0, 0.0));
+  s.set(1, 0, Eigen::Vector3d(0.02, 0.0, 0.04));
+  s.set(2, 0, Eigen::Vector3d(0.02, 0.0, 0.04));
+  s.set(0, 1, Eigen::Vector3d(1.0, 1.0, 1.0));  // marker 1 hidden at frame 1
+  s.set(2, 1, Eigen::Vector3d(2.0, 2.0, 2.0));
+  EXPECT_TRUE(s.positionBetween(0.25, 0).isApprox(Eigen::Vector3d(0.005, 0.0, 0.01)));
+  EXPECT_TRUE(s.positionBetween(1.0, 0).isApprox(s.position(1, 0)));
+  EXPECT_TRUE(s.positionBetween(-3.0, 0).isApprox(s.position(0, 0)));
+  EXPECT_TRUE(s.positionBetween(7.5, 0).isApprox(s.position(2, 0)));
+  EXPECT_TRUE(s.positionBetween(0.5, 1).isApprox(s.position(0, 1)));  // the next one is hidden
+  EXPECT_TRUE(s.positionBetween(1.5, 1).hasNaN());                    // and so is this one
+}
+
 }  // namespace
 }  // namespace mimetic::mocap

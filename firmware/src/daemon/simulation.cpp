@@ -357,6 +357,7 @@ void SimulatedPartner::run() {
     };
     const mocap::MarkerSequence* source = &cleanClip;
     int frame = 0;
+    double frameTime = 0.0;  // the clip's frame with its fraction: a body moves between samples
     if (phase == Phase::Rest) {
       // Step to the next place over the first 1.5 s of the rest, hands down.
       const double s = std::clamp(static_cast<double>(now - restStart) * 1e-9 / 1.5, 0.0, 1.0);
@@ -371,6 +372,7 @@ void SimulatedPartner::run() {
     }
     if (phase != Phase::Rest) {
       frame = std::min(static_cast<int>(clipTime * clip.rateHz), clip.frameCount() - 1);
+      frameTime = clipTime * clip.rateHz;
       source = &clip;
       if (phase == Phase::Reach) {
         // Like a person meeting a hand, it stops reaching where the robot's palm already is.
@@ -383,6 +385,7 @@ void SimulatedPartner::run() {
       }
       if (phase == Phase::Hold) {
         frame = holdFrame;
+        frameTime = frame;
         source = &cleanClip;
         const double closest = closestToRobot(cleanClip, holdFrame);
         if (closest < options_.meetDistance) met = true;
@@ -420,6 +423,7 @@ void SimulatedPartner::run() {
         planNext(now);
         source = &cleanClip;
         frame = 0;
+        frameTime = 0.0;
       }
     }
     PartnerPalms palms;
@@ -429,7 +433,9 @@ void SimulatedPartner::run() {
     if (blend >= 1.0) blendStart = -1;
     for (int k = 0; k < markers; ++k) {
       vis[static_cast<std::size_t>(k)] = source->isVisible(frame, k) ? 1 : 0;
-      pos[static_cast<std::size_t>(k)] = place * source->position(frame, k);
+      // Between the clip's frames: slowed down near the robot's palm, a 100 Hz clip held at
+      // one frame and then the next jumped its palm by up to 2.5 cm at once (into the robot's).
+      pos[static_cast<std::size_t>(k)] = place * source->positionBetween(frameTime, k);
       if (blend < 1.0) {
         const double b = blend * blend * (3.0 - 2.0 * blend);
         pos[static_cast<std::size_t>(k)] =

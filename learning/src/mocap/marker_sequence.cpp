@@ -1,5 +1,6 @@
 #include "mimetic/learning/mocap/marker_sequence.hpp"
 
+#include <algorithm>
 #include <limits>
 
 namespace mimetic::mocap {
@@ -23,6 +24,15 @@ double MarkerSequence::validFraction() const noexcept {
   std::size_t n = 0;
   for (std::uint8_t v : visible) n += v;
   return static_cast<double>(n) / static_cast<double>(visible.size());
+}
+
+Eigen::Vector3d MarkerSequence::positionBetween(double frameTime, int marker) const noexcept {
+  const int last = frameCount() - 1;
+  const double t = std::clamp(frameTime, 0.0, static_cast<double>(last));
+  const int f = std::min(static_cast<int>(t), last);
+  const double between = t - f;
+  if (f == last || between <= 0.0 || !isVisible(f + 1, marker)) return position(f, marker);
+  return (1.0 - between) * position(f, marker) + between * position(f + 1, marker);
 }
 
 int MarkerSequence::labelIndex(std::string_view label) const noexcept {

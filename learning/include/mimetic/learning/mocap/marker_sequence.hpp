@@ -55,6 +55,11 @@ struct MarkerSequence {
     return visible[static_cast<std::size_t>(frame) * labels.size() +
                    static_cast<std::size_t>(marker)] != 0;
   }
+  /// The marker at fractional frame `frameTime` (seconds times rateHz), linear between the two
+  /// frames around it: a body moves between samples. Clamped to the first and last frames;
+  /// where the later sample is hidden, the earlier frame's value (NaN if that one is hidden).
+  /// Needs at least one frame.
+  Eigen::Vector3d positionBetween(double frameTime, int marker) const noexcept;
   /// Fraction of (frame, marker) samples that are visible.
   double validFraction() const noexcept;
   /// Index of a label, exact match; -1 if absent.
