@@ -40,10 +40,18 @@ namespace mimetic {
 /// without, 198 (198) at 2000 N/m, 200 (198) at 5000, 200 (200) at 6000 and 8000; their
 /// largest closest distance 0.184, 0.162, 0.150 (0.162), 0.147 (0.159), 0.140 (0.154) m; the
 /// largest peak force 12.5, 13.5, 15.6, 15.6, 20.7 (20.5) N; at 10000 N/m 0.132 m and 25.4 N.
+///
+/// The simulated base turns at most 0.5 rad/s (the marker controller's default is 3): the
+/// legs turn the real base after it, and reaching for a palm it swung the pelvis 0.4 rad in
+/// 0.24 s, sweeping the robot's own hand into the partner's at 0.6 m/s. Measured over the
+/// 3 x 17-minute interaction experiments (mimetic experiment interaction, seeds 1-3): answers
+/// whose world contact force exceeded 50 N, 17 at 3 rad/s; on seed 1 7 at 3, 1 at 1.0, 1 at
+/// 0.75 and 0 at 0.5 (palms touched 110, 110, 110, 108).
 inline MarkerControllerParams contactMarkerControl() {
   MarkerControllerParams p;
   p.handSpringStiffness = 48000.0;
   p.wristSpringStiffness = 8000.0;
+  p.maxBaseAngularVelocity = 0.5;
   return p;
 }
 
