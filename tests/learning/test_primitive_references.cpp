@@ -80,5 +80,33 @@ TEST(PrimitiveReferences, TheSlapsMeetThePartnersPalmWhereTheyLand) {
   }
 }
 
+// A high five as the synthetic people do it: the palm swings forward at chest height (its
+// farthest reach towards the robot), then rises to the top, holds, and returns. The meeting is
+// the middle of the hold at the top: the simulated partner holds its hand there, and held at
+// the forward swing it looked like a low request for 3 s.
+TEST(MeetingFrame, IsTheMiddleOfTheLastHoldNotTheFarthestReach) {
+  std::vector<Eigen::Vector3d> path;
+  const Eigen::Vector3d home(0.0, 0.0, 0.8), forward(0.6, 0.0, 1.2), top(0.35, 0.0, 1.9);
+  const auto move = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, int frames) {
+    for (int f = 0; f < frames; ++f) {
+      const double s = (f + 0.5) / frames;
+      path.push_back(a + (s * s * (3.0 - 2.0 * s)) * (b - a));
+    }
+  };
+  move(home, home, 20);
+  move(home, forward, 40);
+  move(forward, top, 40);
+  move(top, top, 60);  // frames 100..159 hold still at the top
+  move(top, home, 60);
+  const int m = meetingFrame(path, 100.0);
+  EXPECT_NEAR(m, 130, 8);
+  EXPECT_GT(path[static_cast<std::size_t>(m)].z(), 1.85);
+  // A path that never holds still meets at its farthest point from the start.
+  std::vector<Eigen::Vector3d> sweep;
+  for (int f = 0; f < 100; ++f) sweep.emplace_back(0.01 * f * (100 - f) / 50.0, 0.0, 0.0);
+  EXPECT_NEAR(meetingFrame(sweep, 100.0), 50, 1);
+  EXPECT_EQ(meetingFrame({home, top}, 100.0), 0);
+}
+
 }  // namespace
 }  // namespace mimetic

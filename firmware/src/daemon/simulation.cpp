@@ -248,6 +248,7 @@ void SimulatedPartner::run() {
   const int markers = static_cast<int>(set_.markers.size());
   std::vector<Eigen::Vector3d> pos(static_cast<std::size_t>(markers), Eigen::Vector3d::Zero());
   std::vector<Eigen::Vector3d> local(pos.size(), Eigen::Vector3d::Zero());
+  std::vector<Eigen::Vector3d> meetingPath;  // the meeting palms of the clip, frame by frame
   std::vector<std::uint8_t> vis(pos.size(), 0);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const auto pick = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng_); };
@@ -264,6 +265,11 @@ void SimulatedPartner::run() {
   double clipTime = 0.0;  // [s] into the performance (stops while holding)
   int holdFrame = 0;
   bool met = false;
+  bool meetRight = true, meetLeft = false;  // the partner's hands that meet the robot's
+  // How far the person leans (the whole body) towards the robot's hands while holding theirs
+  // out, and back afterwards.
+  Eigen::Vector3d lean = Eigen::Vector3d::Zero();
+  bool touchedAll = false;  // every meeting palm has touched a robot palm this hold
   std::vector<Eigen::Vector3d> blendFrom(pos.size(), Eigen::Vector3d::Zero());
   std::int64_t blendStart = -1;
 
@@ -278,14 +284,10 @@ void SimulatedPartner::run() {
         starters().size() - 1,
         static_cast<std::size_t>(unit(rng_) * static_cast<double>(starters().size())))];
     from = place;
-    to = refs_
-             .primitives[static_cast<std::size_t>(
-                 interaction::motionLabel(interaction::cooperativeAnswer(motion)))]
-             .partnerPlace;
+    const PrimitiveReference& answer = refs_.primitives[static_cast<std::size_t>(
+        interaction::motionLabel(interaction::cooperativeAnswer(motion)))];
     const Eigen::Vector3d offset(pick(-options_.placeJitter, options_.placeJitter),
                                  pick(-options_.placeJitter, options_.placeJitter), 0.0);
-    to.p += offset;
-    if (chained) to = place;  // no step either
     mocap::SynthesisOptions o = mocap::randomSubject(motion, ++performance);
     o.body = body;
     o.variation.labelSwapProbability = 0.0;
@@ -294,23 +296,35 @@ void SimulatedPartner::run() {
     o.variation.noise = 0.0;
     o.variation.occlusionRate = 0.0;
     cleanClip = mocap::synthesize(o, set_);  // the held and rest poses: a body holds still
-    // The hands' farthest reach towards the robot (+x in the clip): where the person holds them.
+    // Where the person holds their hands out for the robot: where the meeting hands hold still
+    // away from home (meetingFrame, as the robot's references meet them), a high five's top.
+    // Not the farthest reach towards the robot: a high five swings forward at chest height
+    // before it rises, and held there it looked like a low request for 3 s.
     const bool left =
         motion == Motion::LeftHandHighFive || motion == Motion::LeftHandLowFiveRequest;
     const bool both = motion == Motion::HighTen || motion == Motion::LowTenRequest;
-    double most = -1e9;
+    meetRight = both || !left;
+    meetLeft = both || left;
+    meetingPath.clear();
     for (int f = 0; f < cleanClip.frameCount(); ++f) {
       for (int k = 0; k < markers; ++k)
         local[static_cast<std::size_t>(k)] = cleanClip.position(f, k);
-      const double reach =
-          both   ? 0.5 * (palmOf(set_, local, true).x() + palmOf(set_, local, false).x())
-          : left ? palmOf(set_, local, false).x()
-                 : palmOf(set_, local, true).x();
-      if (reach > most) {
-        most = reach;
-        holdFrame = f;
-      }
+      meetingPath.push_back(
+          both   ? Eigen::Vector3d(0.5 * (palmOf(set_, local, true) + palmOf(set_, local, false)))
+          : left ? palmOf(set_, local, false)
+                 : palmOf(set_, local, true));
     }
+    holdFrame = meetingFrame(meetingPath, cleanClip.rateHz);
+    // A person steps to where the interaction works for their own body: their meeting palms
+    // where the nominal partner's were (answer.partnerMeetingPalm), give or take the jitter.
+    // That stands in for a tall person lowering their hand to the robot's (and a short one
+    // raising it): held at the top, a tall partner's high ten was 0.34 m above the robot's reach.
+    to = answer.partnerPlace;
+    if (answer.partnerMeetingPalm.allFinite() && !meetingPath.empty()) {
+      to.p = answer.partnerMeetingPalm - to.R * meetingPath[static_cast<std::size_t>(holdFrame)];
+    }
+    to.p += offset;
+    if (chained) to = place;  // no step either
     PartnerAction a;
     a.motion = motion;
     a.offset = offset;
@@ -343,7 +357,7 @@ void SimulatedPartner::run() {
     // that is reaching out [m]; 1e9 when none is.
     const auto closestToRobot = [&](const mocap::MarkerSequence& seq, int f) {
       for (int k = 0; k < markers; ++k)
-        pos[static_cast<std::size_t>(k)] = place * seq.position(f, k);
+        pos[static_cast<std::size_t>(k)] = place * seq.position(f, k) + lean;
       double closest = 1e9;
       for (int h = 0; h < 2; ++h) {
         for (int side = 0; side < 2; ++side) {
@@ -354,6 +368,46 @@ void SimulatedPartner::run() {
         }
       }
       return closest;
+    };
+    // One period's lean towards the robot: each meeting palm (of the pose in p) towards
+    // touching the nearest robot palm that is reaching out, averaged, at up to leanSpeed,
+    // within maxLean of upright; zero without a robot palm within leanRange.
+    const auto leanStep = [&](const std::vector<Eigen::Vector3d>& p) {
+      Eigen::Vector3d want = Eigen::Vector3d::Zero();
+      int n = 0;
+      double farthest = 0.0;
+      for (int h = 0; h < 2; ++h) {
+        if (!(h == 0 ? meetRight : meetLeft)) continue;
+        const Eigen::Vector3d palm = palmOf(set_, p, h == 0);
+        double best = options_.leanRange;
+        Eigen::Vector3d toward = Eigen::Vector3d::Zero();
+        for (int side = 0; side < 2; ++side) {
+          if (!reaching(side)) continue;
+          const Eigen::Vector3d r =
+              Eigen::Vector3d::Map(robot.p[static_cast<std::size_t>(side)].data());
+          const double d = (palm - r).norm();
+          if (d < best && d > 1e-9) {
+            best = d;
+            toward = (r - palm) * (1.0 - options_.meetDistance * 0.5 / d);  // to touching
+          }
+        }
+        if (best < options_.leanRange) {
+          want += toward;
+          ++n;
+        }
+        farthest = std::max(farthest, best);
+      }
+      if (farthest < options_.touchDistance) touchedAll = true;
+      if (n == 0 || touchedAll) return Eigen::Vector3d(Eigen::Vector3d::Zero());
+      want /= n;
+      const double dt = static_cast<double>(period) * 1e-9;
+      Eigen::Vector3d step = options_.leanGain * dt * want;
+      if (step.norm() > options_.leanSpeed * dt) step *= options_.leanSpeed * dt / step.norm();
+      const Eigen::Vector3d leaned = lean + step;
+      if (leaned.norm() > options_.maxLean) {
+        return Eigen::Vector3d(leaned * (options_.maxLean / leaned.norm()) - lean);
+      }
+      return step;
     };
     const mocap::MarkerSequence* source = &cleanClip;
     int frame = 0;
@@ -379,6 +433,7 @@ void SimulatedPartner::run() {
         const double closest = closestToRobot(clip, frame);
         if (frame >= holdFrame || closest < options_.meetDistance + 0.03) {
           phase = Phase::Hold;
+          touchedAll = false;
           holdStart = now;
           holdFrame = frame;
         }
@@ -389,6 +444,10 @@ void SimulatedPartner::run() {
         source = &cleanClip;
         const double closest = closestToRobot(cleanClip, holdFrame);
         if (closest < options_.meetDistance) met = true;
+        // Until every meeting palm has touched the robot's, the person leans to bring them
+        // there (pos holds the held pose from closestToRobot): a person meets a hand where it
+        // is. Not only until "met" (7 cm): a high ten's hands then stopped 7-12 cm apart.
+        if (!touchedAll) lean += leanStep(pos);
         // Released once the robot's hand has met it and drawn back, or after the timeout.
         if ((met && closest > 2.0 * options_.meetDistance) ||
             static_cast<double>(now - holdStart) * 1e-9 > options_.holdTimeout) {
@@ -397,7 +456,8 @@ void SimulatedPartner::run() {
             // A short-cut: straight from the held hands into the next interaction, without
             // returning home (blended over blendSeconds from the held pose).
             for (int k = 0; k < markers; ++k) {
-              blendFrom[static_cast<std::size_t>(k)] = place * cleanClip.position(holdFrame, k);
+              blendFrom[static_cast<std::size_t>(k)] =
+                  place * cleanClip.position(holdFrame, k) + lean;
             }
             actions_.back().endNs = now;
             actions_.back().heldForContact = met;
@@ -426,6 +486,11 @@ void SimulatedPartner::run() {
         frameTime = 0.0;
       }
     }
+    if (phase != Phase::Hold) {  // upright again, at the lean's speed
+      const double back = options_.leanSpeed * static_cast<double>(period) * 1e-9;
+      lean = lean.norm() > back ? Eigen::Vector3d(lean * (1.0 - back / lean.norm()))
+                                : Eigen::Vector3d::Zero();
+    }
     PartnerPalms palms;
     const double blend = blendStart >= 0
                              ? static_cast<double>(now - blendStart) * 1e-9 / options_.blendSeconds
@@ -435,7 +500,7 @@ void SimulatedPartner::run() {
       vis[static_cast<std::size_t>(k)] = source->isVisible(frame, k) ? 1 : 0;
       // Between the clip's frames: slowed down near the robot's palm, a 100 Hz clip held at
       // one frame and then the next jumped its palm by up to 2.5 cm at once (into the robot's).
-      pos[static_cast<std::size_t>(k)] = place * source->positionBetween(frameTime, k);
+      pos[static_cast<std::size_t>(k)] = place * source->positionBetween(frameTime, k) + lean;
       if (blend < 1.0) {
         const double b = blend * blend * (3.0 - 2.0 * blend);
         pos[static_cast<std::size_t>(k)] =

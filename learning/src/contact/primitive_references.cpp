@@ -99,10 +99,8 @@ std::array<std::vector<Eigen::Vector3d>, 2> freePalms(const RobotModel& robot,
   return palms;
 }
 
-// The frame at which a palm path meets the partner's: the middle of the last time it holds
-// still away from home (a high five's top, where a slap or a fist strike lands). Not the
-// farthest reach: a slap raises the hand well above where it lands on the partner's palm.
-// Falls back to the farthest reach for a path that never holds still.
+}  // namespace
+
 int meetingFrame(const std::vector<Eigen::Vector3d>& path, double rateHz) {
   const int n = static_cast<int>(path.size());
   if (n < 3) return 0;
@@ -134,8 +132,6 @@ int meetingFrame(const std::vector<Eigen::Vector3d>& path, double rateHz) {
   while (first > 1 && holding(first - 1)) --first;
   return (first + last) / 2;
 }
-
-}  // namespace
 
 void PrimitiveReference::targetsAt(double t, Eigen::Ref<Eigen::Matrix3Xd> out,
                                    std::span<std::uint8_t> visible) const noexcept {
@@ -226,8 +222,9 @@ PrimitiveReferences buildPrimitiveReferences(const RobotModel& robot, const moca
     const int partnerPeak = meetingFrame(partnerPath, partner.rateHz);
     // Place it so the meeting palms touch at the meeting frames, the partner in front.
     const Eigen::Vector3d& robotMeet = robotPath[static_cast<std::size_t>(robotPeak)];
-    r.partnerPlace.p = robotMeet + options.contact.contactRadius * Eigen::Vector3d::UnitX() -
-                       turn.R * partnerPath[static_cast<std::size_t>(partnerPeak)];
+    r.partnerMeetingPalm = robotMeet + options.contact.contactRadius * Eigen::Vector3d::UnitX();
+    r.partnerPlace.p =
+        r.partnerMeetingPalm - turn.R * partnerPath[static_cast<std::size_t>(partnerPeak)];
     const mocap::MarkerSequence placed = contact_detail::transformed(partner, r.partnerPlace);
     const double shift = partnerPeak / partner.rateHz - robotPeak / r.rateHz;
     r.partnerTimeShift = shift;

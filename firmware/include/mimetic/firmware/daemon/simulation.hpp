@@ -124,7 +124,13 @@ struct PartnerOptions {
   double placeJitter = 0.08;            ///< [m] per horizontal axis, uniform
   double holdTimeout = 3.0;             ///< [s] holding the hands out for the robot
   double meetDistance = 0.07;           ///< [m] palm to palm counts as met
-  std::uint16_t port = 0;               ///< the daemon's mocap port on 127.0.0.1
+  /// Holding their hands out, a person leans towards a robot hand reaching for theirs (closer
+  /// than leanRange [m]), at up to leanSpeed [m/s] (first order, leanGain [1/s]), no farther
+  /// than maxLean [m] from upright, until all its meeting palms have touched (touchDistance);
+  /// upright again afterwards.
+  double leanRange = 0.35, leanSpeed = 0.15, leanGain = 2.0, maxLean = 0.25;
+  double touchDistance = 0.045;  ///< [m] palm centres this close touch (the lean ends)
+  std::uint16_t port = 0;        ///< the daemon's mocap port on 127.0.0.1
   /// Short-cut connections: the next interaction starts straight from the last one's held
   /// hands, without returning home or resting (the paper's two failures, sec. 6.4).
   bool shortcuts = false;

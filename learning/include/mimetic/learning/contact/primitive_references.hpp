@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -42,6 +43,9 @@ struct PrimitiveReference {
   /// The nominal partner's place: the pose applied to a synthetic person's recording (which
   /// faces +x at the origin) to stand it facing the robot where this interaction was learned.
   Pose partnerPlace;
+  /// Where the nominal partner's meeting palms (their middle, for two hands) are at the
+  /// meeting (robot world): contactRadius in front of the robot's. NaN for Home Positioning.
+  Eigen::Vector3d partnerMeetingPalm = Eigen::Vector3d::Constant(std::nan(""));
   /// The nominal partner's clip time at robot time t is t + partnerTimeShift [s].
   double partnerTimeShift = 0.0;
   double contactTime = 0.0;      ///< [s] robot time of the peak reach (the nominal contact)
@@ -55,6 +59,13 @@ struct PrimitiveReference {
   /// d_r of `side` at t [s], interpolated; 1e9 where the hand meets nothing. Real-time safe.
   double expectedDistance(Side side, double t) const noexcept;
 };
+
+/// The frame at which a palm path (one point per frame at rateHz) meets the partner's: the
+/// middle of the last time it holds still away from home (a high five's top, where a slap or a
+/// fist strike lands). Not the farthest reach: a slap raises the hand well above where it lands
+/// on the partner's palm, and a high five swings forward before it rises. Falls back to the
+/// farthest reach for a path that never holds still; 0 for fewer than 3 frames.
+int meetingFrame(const std::vector<Eigen::Vector3d>& path, double rateHz);
 
 struct PrimitiveReferenceOptions {
   unsigned robotSeed = 1;       ///< the synthetic person the robot's demonstrations come from
