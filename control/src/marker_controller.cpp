@@ -56,8 +56,7 @@ MarkerController::MarkerController(const RobotModel& model, const MarkerControll
   force_.setZero(n);
 
   // Home: the robot's home posture moved inside the free range, where the repulsion is silent.
-  Eigen::VectorXd home =
-      model.home.size() == model.nq() ? model.home : Eigen::VectorXd::Zero(model.nq());
+  Eigen::VectorXd home = model.homePosture();
   for (int c : model.upperBody) {
     const Coordinate& co = model.coordinates[static_cast<std::size_t>(c)];
     const double d = model.jointLimitSafetyDistance;

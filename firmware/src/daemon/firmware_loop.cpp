@@ -52,7 +52,7 @@ FirmwareLoop::FirmwareLoop(const LoopParts& parts, const LoopOptions& options)
   for (std::size_t s = 0; s < can.sensors.size(); ++s) {
     sensorOfSide_[can.sensors[s].wrist == "left" ? 1 : 0] = static_cast<int>(s);
   }
-  qHome_ = robot.home.size() == robot.nq() ? robot.home : Eigen::VectorXd::Zero(robot.nq());
+  qHome_ = robot.homePosture();
   qMeasured_ = qHome_;
   qTarget_ = qHome_;
   driveTargets_.assign(driveCoordinate_.size(), 0.0);

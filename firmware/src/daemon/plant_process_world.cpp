@@ -11,11 +11,7 @@ namespace mimetic::firmware::daemon {
 
 PlantProcessWorld::PlantProcessWorld(hal::RobotIo& io, const RobotModel& robot,
                                      const PlantProcessOptions& options)
-    : io_(io),
-      robot_(robot),
-      options_(options),
-      q_(robot.home.size() == robot.nq() ? robot.home : Eigen::VectorXd::Zero(robot.nq())),
-      base_(robot, q_) {
+    : io_(io), robot_(robot), options_(options), q_(robot.homePosture()), base_(robot, q_) {
   for (const int fd : io.pollHandles()) waitSet_.push_back({fd, POLLIN, 0});
   for (const hal::bus::DriveSpec& d : io.config().drives) {
     const int c = robot.coordinateIndex(d.joint);

@@ -48,23 +48,19 @@ Eigen::Vector3d palmOf(const mocap::MarkerSet& set, const std::vector<Eigen::Vec
          0.6 * (p[static_cast<std::size_t>(set.index(right ? "r_hand" : "l_hand"))] - wrist);
 }
 
-Eigen::VectorXd homeOf(const RobotModel& robot) {
-  return robot.home.size() == robot.nq() ? robot.home : Eigen::VectorXd::Zero(robot.nq());
-}
-
 }  // namespace
 
 // ---- the robot ----
 
 SimulatedRobot::SimulatedRobot(const hal::bus::CanConfig& can, const RobotModel& robot,
                                double initialOffsetRad)
-    : robot_(robot), can_(can), base_(robot, homeOf(robot)) {
+    : robot_(robot), can_(can), base_(robot, robot.homePosture()) {
   for (const hal::bus::BusSpec& b : can_.buses) {
     buses_.push_back(std::make_unique<hal::can::InProcessBus>(b.name));
   }
   plant::PlantOptions o;
   o.robot = &robot;
-  const Eigen::VectorXd home = homeOf(robot);
+  const Eigen::VectorXd home = robot.homePosture();
   for (const hal::bus::DriveSpec& d : can_.drives) {
     const int c = robot.coordinateIndex(d.joint);
     if (c < 0) continue;
@@ -163,8 +159,7 @@ void SimulatedRobot::step(std::int64_t nowNs) noexcept {
   if (touching && !inContact_ && contactStarts_.size() < contactStarts_.capacity()) {
     contactStarts_.push_back(nowNs);  // reserved at construction: no allocation here
     contactPeaks_.push_back(deepest);
-  } else if (touching && inContact_ && contactPeaks_.size() == contactStarts_.size() &&
-             !contactPeaks_.empty()) {
+  } else if (touching && inContact_ && !contactPeaks_.empty()) {  // pushed with the start
     contactPeaks_.back() = std::max(contactPeaks_.back(), deepest);
   }
   inContact_ = touching;

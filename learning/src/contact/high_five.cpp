@@ -41,7 +41,7 @@ HighFiveSession::HighFiveSession(const RobotModel& robot, const mocap::MarkerSet
     if (k < 0) throw std::invalid_argument("robot marker '" + m.name + "' is not in the set");
     setIndex_.push_back(k);
   }
-  q0_ = robot.home.size() == robot.nq() ? robot.home : Eigen::VectorXd::Zero(robot.nq());
+  q0_ = robot.homePosture();
   base0_ = standingBasePose(robot, q0_);
 
   // The robot's reference: a synthetic demonstration, retargeted (sec. 3.1).

@@ -155,8 +155,7 @@ double PrimitiveReference::expectedDistance(Side side, double t) const noexcept 
 
 PrimitiveReferences buildPrimitiveReferences(const RobotModel& robot, const mocap::MarkerSet& set,
                                              const PrimitiveReferenceOptions& options) {
-  const Eigen::VectorXd q0 =
-      robot.home.size() == robot.nq() ? robot.home : Eigen::VectorXd::Zero(robot.nq());
+  const Eigen::VectorXd q0 = robot.homePosture();
   const Pose base0 = standingBasePose(robot, q0);
   Pose turn;  // a person's recording faces +x at the origin; the partner faces the robot
   turn.R = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -195,30 +194,32 @@ PrimitiveReferences buildPrimitiveReferences(const RobotModel& robot, const moca
       r.partnerHand = {-1, 1};
     }
     // The meeting: where the robot's meeting hands (their midpoint) and the partner's hold.
-    std::vector<Eigen::Vector3d> robotPath;
-    for (std::size_t f = 0; f < palms[0].size(); ++f) {
-      Eigen::Vector3d p = Eigen::Vector3d::Zero();
-      int n = 0;
-      for (std::size_t side = 0; side < 2; ++side) {
-        if (r.partnerHand[side] < 0) continue;
-        p += palms[side][f];
-        ++n;
+    // midpointPath(frames, palm): per frame, the middle of palm(side, frame) over the meeting
+    // sides (the robot's own hand on that side, or the partner's hand it meets).
+    const auto midpointPath = [&](int frames, const auto& palm) {
+      std::vector<Eigen::Vector3d> path;
+      for (int f = 0; f < frames; ++f) {
+        Eigen::Vector3d p = Eigen::Vector3d::Zero();
+        int n = 0;
+        for (int side = 0; side < 2; ++side) {
+          if (r.partnerHand[static_cast<std::size_t>(side)] < 0) continue;
+          p += palm(side, f);
+          ++n;
+        }
+        path.push_back(p / n);
       }
-      robotPath.push_back(p / n);
-    }
+      return path;
+    };
+    const std::vector<Eigen::Vector3d> robotPath =
+        midpointPath(static_cast<int>(palms[0].size()), [&](int side, int f) {
+          return palms[static_cast<std::size_t>(side)][static_cast<std::size_t>(f)];
+        });
     const int robotPeak = meetingFrame(robotPath, r.rateHz);
-    std::vector<Eigen::Vector3d> partnerPath;
-    for (int f = 0; f < partner.frameCount(); ++f) {
-      Eigen::Vector3d p = Eigen::Vector3d::Zero();
-      int n = 0;
-      for (int side = 0; side < 2; ++side) {
-        const int h = r.partnerHand[static_cast<std::size_t>(side)];
-        if (h < 0) continue;
-        p += contact_detail::personPalm(partner, set, f, h == 0);
-        ++n;
-      }
-      partnerPath.push_back(p / n);
-    }
+    const std::vector<Eigen::Vector3d> partnerPath =
+        midpointPath(partner.frameCount(), [&](int side, int f) {
+          const int h = r.partnerHand[static_cast<std::size_t>(side)];
+          return contact_detail::personPalm(partner, set, f, h == 0);
+        });
     const int partnerPeak = meetingFrame(partnerPath, partner.rateHz);
     // Place it so the meeting palms touch at the meeting frames, the partner in front.
     const Eigen::Vector3d& robotMeet = robotPath[static_cast<std::size_t>(robotPeak)];

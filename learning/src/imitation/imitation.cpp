@@ -48,8 +48,7 @@ ImitationResult imitate(const RobotModel& robot, const mocap::MarkerSequence& se
                         const mocap::MarkerSet& set, const ImitationOptions& options) {
   ImitationResult out;
   const int nm = static_cast<int>(robot.markers.size());
-  Eigen::VectorXd q =
-      robot.home.size() == robot.nq() ? robot.home : Eigen::VectorXd::Zero(robot.nq());
+  Eigen::VectorXd q = robot.homePosture();
   const Pose base0 = standingBasePose(robot, q);
   // Throws when a robot marker is not in the set; its setIndex() maps robot markers to the set.
   const RetargetingCalibrator calibrator(set, robot, base0, q);

@@ -132,6 +132,11 @@ struct RobotModel {
     return link.coordinate >= 0 &&
            coordinates[static_cast<std::size_t>(link.coordinate)].name != link.jointName;
   }
+  /// `home` where it is given for every coordinate, else all zeros (a model built in code).
+  /// Allocates: for configuration, not for the 2 ms path.
+  Eigen::VectorXd homePosture() const {
+    return home.size() == nq() ? home : Eigen::VectorXd(Eigen::VectorXd::Zero(nq()));
+  }
   int linkIndex(const std::string& name) const noexcept;
   int coordinateIndex(const std::string& name) const noexcept;
   int markerIndex(const std::string& name) const noexcept;
