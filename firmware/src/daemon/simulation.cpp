@@ -4,6 +4,7 @@
 #include <netinet/in.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -261,10 +262,29 @@ void SimulatedPartner::run() {
   int holdFrame = 0;
   bool met = false;
   bool meetRight = true, meetLeft = false;  // the partner's hands that meet the robot's
-  // How far the person leans (the whole body) towards the robot's hands while holding theirs
+  // How far the person reaches with each arm (right, left) towards the robot's hands while
+  // holding theirs out, and back afterwards; armWeight[k][h]: how much of arm h's reach moves
+  // marker k (the hand and forearm all of it, the elbow half, the upper arm a quarter).
   // out, and back afterwards.
-  Eigen::Vector3d lean = Eigen::Vector3d::Zero();
-  bool touchedAll = false;  // every meeting palm has touched a robot palm this hold
+  std::array<Eigen::Vector3d, 2> reach{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  std::vector<std::array<double, 2>> armWeight(pos.size(), {0.0, 0.0});
+  for (int h = 0; h < 2; ++h) {
+    const std::string side = h == 0 ? "r_" : "l_";
+    for (const auto& [name, w] : {std::pair<const char*, double>{"hand", 1.0},
+                                  {"wrist_a", 1.0},
+                                  {"wrist_b", 1.0},
+                                  {"forearm", 1.0},
+                                  {"elbow", 0.5},
+                                  {"upper_arm", 0.25}}) {
+      const int k = set_.index(side + name);
+      if (k >= 0) armWeight[static_cast<std::size_t>(k)][static_cast<std::size_t>(h)] = w;
+    }
+  }
+  const auto reached = [&](int k) {
+    const auto& w = armWeight[static_cast<std::size_t>(k)];
+    return Eigen::Vector3d(w[0] * reach[0] + w[1] * reach[1]);
+  };
+  std::array<bool, 2> touched{false, false};  // this meeting palm touched a robot palm, this hold
   std::vector<Eigen::Vector3d> blendFrom(pos.size(), Eigen::Vector3d::Zero());
   std::int64_t blendStart = -1;
 
@@ -312,11 +332,21 @@ void SimulatedPartner::run() {
     holdFrame = meetingFrame(meetingPath, cleanClip.rateHz);
     // A person steps to where the interaction works for their own body: their meeting palms
     // where the nominal partner's were (answer.partnerMeetingPalm), give or take the jitter.
-    // That stands in for a tall person lowering their hand to the robot's (and a short one
-    // raising it): held at the top, a tall partner's high ten was 0.34 m above the robot's reach.
+    // Vertically that stands in for a tall person lowering their hand to the robot's (and a
+    // short one raising it): held at the top, a tall partner's high ten was 0.34 m above the
+    // robot's reach. Horizontally at most maxStepFromNominal from where the nominal partner
+    // stood: placed by the palm alone, a short partner stood so close that its arms swung down
+    // through the robot's resting hand (69 N).
     to = answer.partnerPlace;
     if (answer.partnerMeetingPalm.allFinite() && !meetingPath.empty()) {
-      to.p = answer.partnerMeetingPalm - to.R * meetingPath[static_cast<std::size_t>(holdFrame)];
+      const Eigen::Vector3d own =
+          answer.partnerMeetingPalm - to.R * meetingPath[static_cast<std::size_t>(holdFrame)];
+      Eigen::Vector2d step = (own - to.p).head<2>();
+      if (step.norm() > options_.maxStepFromNominal) {
+        step *= options_.maxStepFromNominal / step.norm();
+      }
+      to.p.head<2>() += step;
+      to.p.z() = own.z();
     }
     to.p += offset;
     if (chained) to = place;  // no step either
@@ -352,7 +382,7 @@ void SimulatedPartner::run() {
     // that is reaching out [m]; 1e9 when none is.
     const auto closestToRobot = [&](const mocap::MarkerSequence& seq, int f) {
       for (int k = 0; k < markers; ++k)
-        pos[static_cast<std::size_t>(k)] = place * seq.position(f, k) + lean;
+        pos[static_cast<std::size_t>(k)] = place * seq.position(f, k) + reached(k);
       double closest = 1e9;
       for (int h = 0; h < 2; ++h) {
         for (int side = 0; side < 2; ++side) {
@@ -364,18 +394,17 @@ void SimulatedPartner::run() {
       }
       return closest;
     };
-    // One period's lean towards the robot: each meeting palm (of the pose in p) towards
-    // touching the nearest robot palm that is reaching out, averaged, at up to leanSpeed,
-    // within maxLean of upright; zero without a robot palm within leanRange.
-    const auto leanStep = [&](const std::vector<Eigen::Vector3d>& p) {
-      Eigen::Vector3d want = Eigen::Vector3d::Zero();
-      int n = 0;
-      double farthest = 0.0;
+    // One period's reach towards the robot (the pose in p): each meeting palm towards
+    // touching the nearest robot palm that is reaching out (within reachRange), at up to
+    // reachSpeed, within maxReach of the held pose. An arm's reach ends, for the hold, once
+    // its palm has touched (the other may still be on its way).
+    const auto reachTowardsRobot = [&](const std::vector<Eigen::Vector3d>& p) {
+      const double dt = static_cast<double>(period) * 1e-9;
+      std::array<Eigen::Vector3d, 2> step{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
       for (int h = 0; h < 2; ++h) {
-        if (!(h == 0 ? meetRight : meetLeft)) continue;
+        if (!(h == 0 ? meetRight : meetLeft) || touched[static_cast<std::size_t>(h)]) continue;
         const Eigen::Vector3d palm = palmOf(set_, p, h == 0);
-        double best = options_.leanRange;
-        Eigen::Vector3d toward = Eigen::Vector3d::Zero();
+        double best = options_.reachRange;
         for (int side = 0; side < 2; ++side) {
           if (!reaching(side)) continue;
           const Eigen::Vector3d r =
@@ -383,26 +412,23 @@ void SimulatedPartner::run() {
           const double d = (palm - r).norm();
           if (d < best && d > 1e-9) {
             best = d;
-            toward = (r - palm) * (1.0 - options_.meetDistance * 0.5 / d);  // to touching
+            // towards touching: the palm centres half the meet distance apart
+            step[static_cast<std::size_t>(h)] =
+                options_.reachGain * dt * (r - palm) * (1.0 - 0.5 * options_.meetDistance / d);
           }
         }
-        if (best < options_.leanRange) {
-          want += toward;
-          ++n;
+        if (best < options_.touchDistance) {
+          touched[static_cast<std::size_t>(h)] = true;
+          step[static_cast<std::size_t>(h)].setZero();
         }
-        farthest = std::max(farthest, best);
       }
-      if (farthest < options_.touchDistance) touchedAll = true;
-      if (n == 0 || touchedAll) return Eigen::Vector3d(Eigen::Vector3d::Zero());
-      want /= n;
-      const double dt = static_cast<double>(period) * 1e-9;
-      Eigen::Vector3d step = options_.leanGain * dt * want;
-      if (step.norm() > options_.leanSpeed * dt) step *= options_.leanSpeed * dt / step.norm();
-      const Eigen::Vector3d leaned = lean + step;
-      if (leaned.norm() > options_.maxLean) {
-        return Eigen::Vector3d(leaned * (options_.maxLean / leaned.norm()) - lean);
+      for (int h = 0; h < 2; ++h) {
+        Eigen::Vector3d& st = step[static_cast<std::size_t>(h)];
+        if (st.norm() > options_.reachSpeed * dt) st *= options_.reachSpeed * dt / st.norm();
+        Eigen::Vector3d& r = reach[static_cast<std::size_t>(h)];
+        r += st;
+        if (r.norm() > options_.maxReach) r *= options_.maxReach / r.norm();
       }
-      return step;
     };
     const mocap::MarkerSequence* source = &cleanClip;
     int frame = 0;
@@ -428,7 +454,7 @@ void SimulatedPartner::run() {
         const double closest = closestToRobot(clip, frame);
         if (frame >= holdFrame || closest < options_.meetDistance + 0.03) {
           phase = Phase::Hold;
-          touchedAll = false;
+          touched = {false, false};
           holdStart = now;
           holdFrame = frame;
         }
@@ -439,10 +465,10 @@ void SimulatedPartner::run() {
         source = &cleanClip;
         const double closest = closestToRobot(cleanClip, holdFrame);
         if (closest < options_.meetDistance) met = true;
-        // Until every meeting palm has touched the robot's, the person leans to bring them
+        // Until each meeting palm has touched the robot's, the person reaches to bring it
         // there (pos holds the held pose from closestToRobot): a person meets a hand where it
         // is. Not only until "met" (7 cm): a high ten's hands then stopped 7-12 cm apart.
-        if (!touchedAll) lean += leanStep(pos);
+        reachTowardsRobot(pos);
         // Released once the robot's hand has met it and drawn back, or after the timeout.
         if ((met && closest > 2.0 * options_.meetDistance) ||
             static_cast<double>(now - holdStart) * 1e-9 > options_.holdTimeout) {
@@ -452,7 +478,7 @@ void SimulatedPartner::run() {
             // returning home (blended over blendSeconds from the held pose).
             for (int k = 0; k < markers; ++k) {
               blendFrom[static_cast<std::size_t>(k)] =
-                  place * cleanClip.position(holdFrame, k) + lean;
+                  place * cleanClip.position(holdFrame, k) + reached(k);
             }
             actions_.back().endNs = now;
             actions_.back().heldForContact = met;
@@ -481,10 +507,12 @@ void SimulatedPartner::run() {
         frameTime = 0.0;
       }
     }
-    if (phase != Phase::Hold) {  // upright again, at the lean's speed
-      const double back = options_.leanSpeed * static_cast<double>(period) * 1e-9;
-      lean = lean.norm() > back ? Eigen::Vector3d(lean * (1.0 - back / lean.norm()))
-                                : Eigen::Vector3d::Zero();
+    if (phase != Phase::Hold) {  // the arms back into the performance, at the reach's speed
+      const double back = options_.reachSpeed * static_cast<double>(period) * 1e-9;
+      for (Eigen::Vector3d& r : reach) {
+        r = r.norm() > back ? Eigen::Vector3d(r * (1.0 - back / r.norm()))
+                            : Eigen::Vector3d::Zero();
+      }
     }
     PartnerPalms palms;
     const double blend = blendStart >= 0
@@ -495,7 +523,7 @@ void SimulatedPartner::run() {
       vis[static_cast<std::size_t>(k)] = source->isVisible(frame, k) ? 1 : 0;
       // Between the clip's frames: slowed down near the robot's palm, a 100 Hz clip held at
       // one frame and then the next jumped its palm by up to 2.5 cm at once (into the robot's).
-      pos[static_cast<std::size_t>(k)] = place * source->positionBetween(frameTime, k) + lean;
+      pos[static_cast<std::size_t>(k)] = place * source->positionBetween(frameTime, k) + reached(k);
       if (blend < 1.0) {
         const double b = blend * blend * (3.0 - 2.0 * blend);
         pos[static_cast<std::size_t>(k)] =

@@ -124,12 +124,17 @@ struct PartnerOptions {
   double placeJitter = 0.08;            ///< [m] per horizontal axis, uniform
   double holdTimeout = 3.0;             ///< [s] holding the hands out for the robot
   double meetDistance = 0.07;           ///< [m] palm to palm counts as met
-  /// Holding their hands out, a person leans towards a robot hand reaching for theirs (closer
-  /// than leanRange [m]), at up to leanSpeed [m/s] (first order, leanGain [1/s]), no farther
-  /// than maxLean [m] from upright, until all its meeting palms have touched (touchDistance);
-  /// upright again afterwards.
-  double leanRange = 0.35, leanSpeed = 0.15, leanGain = 2.0, maxLean = 0.25;
-  double touchDistance = 0.045;  ///< [m] palm centres this close touch (the lean ends)
+  /// Holding their hands out, a person reaches with each meeting arm towards the robot hand
+  /// nearest to it (closer than reachRange [m]), at up to reachSpeed [m/s] (first order,
+  /// reachGain [1/s]), no farther than maxReach [m] from the held pose, until all its meeting
+  /// palms have touched (touchDistance); the arms go back into the performance afterwards.
+  /// The arm alone moves (hand and forearm, half at the elbow): moving the whole body moved
+  /// the pelvis, the feature's base, and the recognizer read the lean as a new action.
+  double reachRange = 0.35, reachSpeed = 0.15, reachGain = 2.0, maxReach = 0.25;
+  /// [m] how far from the nominal partner's place a person stands to bring their own meeting
+  /// palms where the nominal partner's were (horizontally; the height is matched).
+  double maxStepFromNominal = 0.15;
+  double touchDistance = 0.045;  ///< [m] palm centres this close touch (the reach ends)
   std::uint16_t port = 0;        ///< the daemon's mocap port on 127.0.0.1
   /// Short-cut connections: the next interaction starts straight from the last one's held
   /// hands, without returning home or resting (the paper's two failures, sec. 6.4).
