@@ -49,28 +49,27 @@ const PerformedPrimitive* answerTo(const std::vector<PerformedPrimitive>& done,
   return nullptr;
 }
 
-// Whether the palms touched in the simulated world between the answer's start and the end of
-// the partner's action (the world's contact, not the wrists' estimate).
-bool touchedInTheWorld(const SimulatedRobot& sim, const PerformedPrimitive& answer,
-                       const PartnerAction& a) {
-  for (std::int64_t c : sim.contactStarts()) {
-    if (c >= answer.receivedAtNs && c <= a.endNs) return true;
-  }
-  return false;
-}
-
-// The simulated world's peak contact force [N] over the contacts that began in the same window.
-double worldPeakForce(const SimulatedRobot& sim, const PerformedPrimitive& answer,
-                      const PartnerAction& a) {
+// The simulated world's contact (not the wrists' estimate) between the answer's start and the
+// end of the partner's action: whether the palms touched, and the peak force [N] of the
+// contacts that began then.
+struct WorldContact {
+  bool touched = false;
+  double peakForceN = 0.0;
+};
+WorldContact worldContactIn(const SimulatedRobot& sim, const PerformedPrimitive& answer,
+                            const PartnerAction& a) {
   const std::vector<std::int64_t>& starts = sim.contactStarts();
   const std::vector<double>& peaks = sim.contactPeakDepths();
+  WorldContact w;
   double deepest = 0.0;
   for (std::size_t i = 0; i < starts.size() && i < peaks.size(); ++i) {
     if (starts[i] >= answer.receivedAtNs && starts[i] <= a.endNs) {
+      w.touched = true;
       deepest = std::max(deepest, peaks[i]);
     }
   }
-  return sim.contactStiffness() * deepest;
+  w.peakForceN = sim.contactStiffness() * deepest;
+  return w;
 }
 
 }  // namespace
@@ -245,10 +244,10 @@ SessionReport reportSession(const SessionRecord& s) {
       if (answer->contact) ++r.contacts;
       if (s.sim != nullptr) {
         if (r.worldContacts < 0) r.worldContacts = r.worldOverLimit = 0;
-        if (touchedInTheWorld(*s.sim, *answer, a)) ++r.worldContacts;
-        const double world = worldPeakForce(*s.sim, *answer, a);
-        r.worldPeakForceMax = std::max(r.worldPeakForceMax, world);
-        if (world > s.config.contact.forceLimitN) ++r.worldOverLimit;
+        const WorldContact world = worldContactIn(*s.sim, *answer, a);
+        if (world.touched) ++r.worldContacts;
+        r.worldPeakForceMax = std::max(r.worldPeakForceMax, world.peakForceN);
+        if (world.peakForceN > s.config.contact.forceLimitN) ++r.worldOverLimit;
       }
       r.peakForceMax = std::max(r.peakForceMax, answer->peakForceN);
       closest.push_back(answer->closestPalmM);
@@ -368,8 +367,9 @@ SessionReport reportSession(const SessionRecord& s) {
         if (a.endNs == 0) continue;
         const PerformedPrimitive* answer = answerTo(s.loop.performed(), a);
         const bool inWorld = answer != nullptr && s.sim != nullptr;
-        const int touched = inWorld ? touchedInTheWorld(*s.sim, *answer, a) : -1;
-        const double world = inWorld ? worldPeakForce(*s.sim, *answer, a) : -1.0;
+        const WorldContact w = inWorld ? worldContactIn(*s.sim, *answer, a) : WorldContact{};
+        const int touched = inWorld ? static_cast<int>(w.touched) : -1;
+        const double world = inWorld ? w.peakForceN : -1.0;
         char buf[256];
         std::snprintf(
             buf, sizeof buf, "%s,%.3f,%.3f,%d,%d,%d,%d,%.2f,%.4f,%.2f\n",

@@ -265,7 +265,6 @@ void SimulatedPartner::run() {
   // How far the person reaches with each arm (right, left) towards the robot's hands while
   // holding theirs out, and back afterwards; armWeight[k][h]: how much of arm h's reach moves
   // marker k (the hand and forearm all of it, the elbow half, the upper arm a quarter).
-  // out, and back afterwards.
   std::array<Eigen::Vector3d, 2> reach{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   std::vector<std::array<double, 2>> armWeight(pos.size(), {0.0, 0.0});
   for (int h = 0; h < 2; ++h) {
@@ -324,10 +323,10 @@ void SimulatedPartner::run() {
     for (int f = 0; f < cleanClip.frameCount(); ++f) {
       for (int k = 0; k < markers; ++k)
         local[static_cast<std::size_t>(k)] = cleanClip.position(f, k);
-      meetingPath.push_back(
-          both   ? Eigen::Vector3d(0.5 * (palmOf(set_, local, true) + palmOf(set_, local, false)))
-          : left ? palmOf(set_, local, false)
-                 : palmOf(set_, local, true));
+      Eigen::Vector3d palms = Eigen::Vector3d::Zero();  // the middle of the meeting palms
+      if (meetRight) palms += palmOf(set_, local, true);
+      if (meetLeft) palms += palmOf(set_, local, false);
+      meetingPath.push_back(both ? Eigen::Vector3d(0.5 * palms) : palms);
     }
     holdFrame = meetingFrame(meetingPath, cleanClip.rateHz);
     // A person steps to where the interaction works for their own body: their meeting palms
