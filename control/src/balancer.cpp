@@ -2,6 +2,7 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <array>
 #include <stdexcept>
 
 namespace mimetic {
@@ -75,13 +76,10 @@ Balancer::Balancer(const RobotModel& model, const BalancerParams& params)
       throw std::invalid_argument("balancing needs two legs of 6 joints with a sole frame ('" +
                                   model.name + "')");
     }
-    // The sole's ancestors, parent-first: all a Newton step on the legs moves.
-    std::vector<int> chain;
-    for (int l = leg.soleLink; l > 0; l = model.links[static_cast<std::size_t>(l)].parent) {
-      chain.push_back(l);
-    }
-    legLinks_.insert(legLinks_.end(), chain.rbegin(), chain.rend());
   }
+  // The soles' ancestors: all a Newton step on the legs moves.
+  const std::array<int, 2> soles = {model.legs[0].soleLink, model.legs[1].soleLink};
+  legLinks_ = linksToTips(model, soles);
 }
 
 void Balancer::reset(const Eigen::VectorXd& q, const Pose& base) noexcept {

@@ -27,7 +27,10 @@ ContactMotionController::ContactMotionController(const RobotModel& robot,
       approachSide_{-Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX()},
       qc_(Eigen::VectorXd::Zero(robot.nq())),
       qcdot_(Eigen::VectorXd::Zero(robot.nq())),
-      tau_(Eigen::VectorXd::Zero(robot.nq())) {}
+      tau_(Eigen::VectorXd::Zero(robot.nq())) {
+  const std::array<int, 2> palms = {robot.hands[0].link, robot.hands[1].link};
+  handChains_ = linksToTips(robot, palms);
+}
 
 void ContactMotionController::reset(const Eigen::VectorXd& q, const Pose& base) noexcept {
   markers_.reset(q, base);
@@ -120,7 +123,7 @@ ControlStatus ContactMotionController::step(const Eigen::Ref<const Eigen::Matrix
                                           params_.baseReachVertical));
   }
   // The touching robot is q_c at the marker controller's base.
-  forwardKinematics(robot_, kin_, markers_.state().base, qc_);
+  forwardKinematicsLinks(robot_, kin_, markers_.state().base, qc_, handChains_);
   reshapeHand(Side::Right, in, dt);
   reshapeHand(Side::Left, in, dt);
   const ControlStatus status = markers_.update(targets, visible, dt, hands_);

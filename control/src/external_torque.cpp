@@ -21,6 +21,8 @@ const char* toString(ExternalTorqueStatus s) noexcept {
 ExternalTorqueEstimator::ExternalTorqueEstimator(const RobotModel& model,
                                                  const ExternalTorqueParams& params)
     : model_(model), params_(params), kin_(model), J_(6, model.nv()) {
+  const std::array<int, 2> sensors = {model.hands[0].sensorLink, model.hands[1].sensorLink};
+  sensorChains_ = linksToTips(model, sensors);
   reset();
 }
 
@@ -52,7 +54,8 @@ ExternalTorqueStatus ExternalTorqueEstimator::update(const std::array<WristWrenc
                                                      const Eigen::VectorXd& qc, const Pose& base,
                                                      double dt,
                                                      Eigen::Ref<Eigen::VectorXd> tauExt) noexcept {
-  forwardKinematics(model_, kin_, base, qc);
+  // The sensor frames and their Jacobians need their chains alone.
+  forwardKinematicsLinks(model_, kin_, base, qc, sensorChains_);
   tauExt.setZero();
   bool rejected[2] = {false, false};
   const double decay = std::exp(-dt / params_.rejectDecayTime);

@@ -61,6 +61,21 @@ void forwardKinematicsLinks(const RobotModel& model, KinematicsData& data, const
   }
 }
 
+std::vector<int> linksToTips(const RobotModel& model, std::span<const int> tips) {
+  std::vector<bool> needed(model.links.size(), false);
+  for (const int tip : tips) {
+    for (int l = tip; l > 0; l = model.links[static_cast<std::size_t>(l)].parent) {
+      needed[static_cast<std::size_t>(l)] = true;
+    }
+  }
+  // Links are stored parent-first (robot_model.hpp), so index order is an update order.
+  std::vector<int> links;
+  for (std::size_t l = 1; l < needed.size(); ++l) {
+    if (needed[l]) links.push_back(static_cast<int>(l));
+  }
+  return links;
+}
+
 Eigen::Vector3d pointPosition(const KinematicsData& data, int link,
                               const Eigen::Vector3d& offset) noexcept {
   return data.linkPose[static_cast<std::size_t>(link)] * offset;

@@ -10,6 +10,9 @@ StandingBase::StandingBase(const RobotModel& robot, const Eigen::VectorXd& stanc
   base_ = stance_;
   inverse_ = stance_.inverse();
   legged_ = robot.legs[0].soleLink >= 0 && robot.legs[1].soleLink >= 0;
+  const std::array<int, 4> tips = {robot.legs[0].soleLink, robot.legs[1].soleLink,
+                                   robot.hands[0].link, robot.hands[1].link};
+  chains_ = linksToTips(robot, tips);
   if (!legged_) return;
   forwardKinematics(robot, kin_, stance_, stance);
   for (std::size_t side = 0; side < 2; ++side) {
@@ -18,7 +21,7 @@ StandingBase::StandingBase(const RobotModel& robot, const Eigen::VectorXd& stanc
 }
 
 void StandingBase::update(const Eigen::VectorXd& q) noexcept {
-  forwardKinematics(robot_, kin_, Pose::identity(), q);
+  forwardKinematicsLinks(robot_, kin_, Pose::identity(), q, chains_);
   if (!legged_) return;
   std::array<Pose, 2> from;
   for (std::size_t side = 0; side < 2; ++side) {

@@ -39,6 +39,9 @@ struct RobotIo::Bus {
   std::unique_ptr<canopen::CspBus> csp;
   std::vector<double> targets;       // this bus's drives, local order (preallocated)
   std::vector<std::size_t> sensors;  // indices into sensors_
+  // The receive batch, kept between ticks: a local array of frames would be zeroed (88 bytes
+  // each) on every call, 34 KB of stores a tick over 12 buses.
+  std::array<can::CanFrame, 32> batch;
   std::uint64_t unrouted = 0;
   std::uint64_t cycles = 0;
 };
@@ -168,8 +171,8 @@ void RobotIo::receive(std::uint64_t nowNs) noexcept {
 }
 
 void RobotIo::receiveBus(std::size_t busIndex, std::uint64_t nowNs) noexcept {
-  std::array<can::CanFrame, 32> batch;
   Bus& bus = *buses_[busIndex];
+  std::array<can::CanFrame, 32>& batch = bus.batch;
   for (;;) {
     std::error_code ec;
     const std::size_t n = bus.channel->receiveBatch(batch, ec);

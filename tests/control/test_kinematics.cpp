@@ -2,7 +2,10 @@
 // columns (incl. prismatic, continuous and mimic joints) and for the base body twist (eq. 1).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <random>
+#include <vector>
 
 #include "mimetic/control/kinematics.hpp"
 #include "mimetic/loader/robot_loader.hpp"
@@ -162,6 +165,45 @@ TEST(Kinematics, PrismaticJointTranslatesAlongItsAxis) {
   forwardKinematics(m, data, Pose::identity(), q);
   EXPECT_NEAR((data.linkPose[slider].p - p0).norm(), 0.07, 1e-12);
   EXPECT_LT((data.linkPose[slider].p - p0 - 0.07 * data.jointAxisWorld[slider]).norm(), 1e-12);
+}
+
+TEST(Kinematics, LinksToTipsAreTheTipsAndTheirAncestorsParentFirst) {
+  const RobotModel m = loadRobot(test::defaultRobotYaml());
+  const std::array<int, 2> palms = {m.hands[0].link, m.hands[1].link};
+  const std::vector<int> links = linksToTips(m, palms);
+  ASSERT_FALSE(links.empty());
+  EXPECT_TRUE(std::is_sorted(links.begin(), links.end())) << "parent-first, once each";
+  EXPECT_EQ(std::adjacent_find(links.begin(), links.end()), links.end());
+  EXPECT_EQ(std::find(links.begin(), links.end(), 0), links.end()) << "the base is not updated";
+  for (const int palm : palms) {
+    for (int l = palm; l > 0; l = m.links[static_cast<std::size_t>(l)].parent) {
+      EXPECT_NE(std::find(links.begin(), links.end(), l), links.end()) << m.links[l].name;
+    }
+  }
+  // Nothing beyond the chains: no leg link is on a palm's path.
+  const int sole = m.legs[0].soleLink;
+  ASSERT_GT(sole, 0);
+  EXPECT_EQ(std::find(links.begin(), links.end(), sole), links.end());
+  EXPECT_LT(links.size(), m.links.size() / 2);
+
+  // The chains' update puts the palms and their Jacobians where the whole robot's does.
+  std::mt19937 rng(5);
+  KinematicsData whole(m), chains(m);
+  Eigen::MatrixXd Jwhole(6, m.nv()), Jchains(6, m.nv());
+  for (int trial = 0; trial < 5; ++trial) {
+    const Pose base = test::randomBasePose(rng);
+    const Eigen::VectorXd q = test::randomConfiguration(m, rng);
+    forwardKinematics(m, whole, base, q);
+    forwardKinematicsLinks(m, chains, base, q, links);
+    for (const int palm : palms) {
+      const auto i = static_cast<std::size_t>(palm);
+      EXPECT_LT((whole.linkPose[i].p - chains.linkPose[i].p).norm(), 1e-12);
+      EXPECT_LT((whole.linkPose[i].R - chains.linkPose[i].R).norm(), 1e-12);
+      frameJacobian(m, whole, palm, Jwhole);
+      frameJacobian(m, chains, palm, Jchains);
+      EXPECT_LT((Jwhole - Jchains).norm(), 1e-12);
+    }
+  }
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include <array>
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "mimetic/control/external_torque.hpp"
 #include "mimetic/control/hand_approach.hpp"
@@ -110,6 +111,7 @@ class ContactMotionController {
   JointImpedanceController impedance_;
   ExternalTorqueEstimator estimator_;
   KinematicsData kin_;  // at (equilibrium base, q_c): where the touching hand is
+  std::vector<int> handChains_;  // the links kin_ updates: from the base to both palms
   std::array<HandApproach, 2> approach_;
   std::array<Eigen::Vector3d, 2> approachSide_;
   std::array<HandSpringCommand, 2> hands_{};

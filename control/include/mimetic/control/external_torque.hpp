@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include "mimetic/control/kinematics.hpp"
 #include "mimetic/control/robot_model.hpp"
@@ -70,7 +71,8 @@ class ExternalTorqueEstimator {
  private:
   const RobotModel& model_;
   ExternalTorqueParams params_;
-  KinematicsData kin_;
+  KinematicsData kin_;          // the sensors' chains only (sensorChains_)
+  std::vector<int> sensorChains_;  // the links from the base to both wrist sensors
   Eigen::MatrixXd J_;  // 6 x nv
   std::array<WristWrench, 2> bias_{};
   std::array<Vector6d, 2> external_{};

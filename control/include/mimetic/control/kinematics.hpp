@@ -47,6 +47,12 @@ void forwardKinematicsLinks(const RobotModel& model, KinematicsData& data, const
                             const Eigen::Ref<const Eigen::VectorXd>& q,
                             std::span<const int> links) noexcept;
 
+/// The links forwardKinematicsLinks updates for the poses and frame Jacobians of `tips`: each
+/// tip and its ancestors, parent-first, once each (link 0, the base, left out). Built at
+/// configure time, for a tick that needs a few frames (the wrist sensors, the palms, the soles)
+/// and not the whole robot.
+std::vector<int> linksToTips(const RobotModel& model, std::span<const int> tips);
+
 /// World position of a point given in a link's frame (after forwardKinematics).
 Eigen::Vector3d pointPosition(const KinematicsData& data, int link,
                               const Eigen::Vector3d& offset) noexcept;

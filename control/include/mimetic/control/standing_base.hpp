@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <vector>
 
 #include "mimetic/control/kinematics.hpp"
 
@@ -25,12 +26,13 @@ class StandingBase {
   /// Where it stood at the stance.
   const Pose& stance() const noexcept { return stance_; }
   /// The last update's kinematics with the base at the origin (identity): a link's world pose
-  /// is pose() * that link's pose here.
+  /// is pose() * that link's pose here. Only the soles' and the hands' chains are updated.
   const KinematicsData& kinematics() const noexcept { return kin_; }
 
  private:
   const RobotModel& robot_;
   KinematicsData kin_;
+  std::vector<int> chains_;  // the links update() moves: from the base to the soles and palms
   bool legged_ = false;
   std::array<Pose, 2> soles_;  // world, right and left, at the stance
   Pose stance_, base_, inverse_;
