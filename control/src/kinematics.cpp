@@ -1,5 +1,7 @@
 #include "mimetic/control/kinematics.hpp"
 
+#include <cmath>
+
 namespace mimetic {
 
 KinematicsData::KinematicsData(const RobotModel& model)
@@ -17,21 +19,53 @@ KinematicsData::KinematicsData(const RobotModel& model)
 
 namespace {
 
+// The coordinate axis `axis` is along (0, 1, 2), or -1 when it is not a unit coordinate axis;
+// `sign` is its direction. The URDF joints of a humanoid nearly all turn about x, y or z.
+inline int unitCoordinateAxis(const Eigen::Vector3d& axis, double& sign) noexcept {
+  for (int k = 0; k < 3; ++k) {
+    const int i = (k + 1) % 3, j = (k + 2) % 3;
+    if ((axis[k] == 1.0 || axis[k] == -1.0) && axis[i] == 0.0 && axis[j] == 0.0) {
+      sign = axis[k];
+      return k;
+    }
+  }
+  return -1;
+}
+
+// R * Rot(e_k, angle): Rot maps e_i to c e_i + s e_j and e_j to -s e_i + c e_j (i, j the
+// axes after k), so two columns of R mix and one stays: 12 multiplications, no 3x3 product.
+inline void rotateAboutCoordinateAxis(const Eigen::Matrix3d& R, int k, double angle,
+                                      Eigen::Matrix3d& out) noexcept {
+  const int i = (k + 1) % 3, j = (k + 2) % 3;
+  const double c = std::cos(angle), s = std::sin(angle);
+  out.col(i) = c * R.col(i) + s * R.col(j);
+  out.col(j) = c * R.col(j) - s * R.col(i);
+  out.col(k) = R.col(k);
+}
+
 // Link i's pose and world joint axis from its parent's pose (forwardKinematics' step).
 inline void updateLink(const RobotModel& model, KinematicsData& data,
                        const Eigen::Ref<const Eigen::VectorXd>& q, std::size_t i) noexcept {
   const Link& link = model.links[i];
   const Pose& parent = data.linkPose[static_cast<std::size_t>(link.parent)];
-  const Eigen::Matrix3d jointFrame = parent.R * link.origin.R;
+  // Most joint frames are only translated from their parent's (URDF rpy 0 0 0).
+  const bool turned = !link.origin.R.isIdentity(0.0);
+  const Eigen::Matrix3d jointFrame = turned ? Eigen::Matrix3d(parent.R * link.origin.R) : parent.R;
   Pose& pose = data.linkPose[i];
   pose.p = parent.p + parent.R * link.origin.p;
-  data.jointAxisWorld[i] = jointFrame * link.axis;
+  double sign = 1.0;
+  const int k = unitCoordinateAxis(link.axis, sign);
+  data.jointAxisWorld[i] = k >= 0 ? Eigen::Vector3d(sign * jointFrame.col(k)) : jointFrame * link.axis;
   const double value =
       link.coordinate >= 0 ? link.multiplier * q[link.coordinate] + link.offset : 0.0;
   switch (link.jointType) {
     case JointType::Revolute:
     case JointType::Continuous:
-      pose.R = jointFrame * Eigen::AngleAxisd(value, link.axis).toRotationMatrix();
+      if (k >= 0) {
+        rotateAboutCoordinateAxis(jointFrame, k, sign * value, pose.R);
+      } else {
+        pose.R = jointFrame * Eigen::AngleAxisd(value, link.axis).toRotationMatrix();
+      }
       break;
     case JointType::Prismatic:
       pose.R = jointFrame;
