@@ -80,6 +80,21 @@ Balancer::Balancer(const RobotModel& model, const BalancerParams& params)
   // The soles' ancestors: all a Newton step on the legs moves.
   const std::array<int, 2> soles = {model.legs[0].soleLink, model.legs[1].soleLink};
   legLinks_ = linksToTips(model, soles);
+  std::vector<bool> moved(model.links.size(), false);
+  for (std::size_t i = 1; i < model.links.size(); ++i) {
+    const Link& link = model.links[i];
+    bool legJoint = false;
+    for (const Leg& leg : model.legs) {
+      legJoint = legJoint || std::find(leg.coordinates.begin(), leg.coordinates.end(),
+                                       link.coordinate) != leg.coordinates.end();
+    }
+    moved[i] = legJoint || moved[static_cast<std::size_t>(link.parent)];
+    if (moved[i]) legMoved_.push_back(static_cast<int>(i));
+    totalMass_ += link.mass;
+  }
+  totalMass_ += model.links[0].mass;
+  legFrameLinks_ = linksToTips(model, legMoved_);
+  for (const int i : legMoved_) legMass_ += model.links[static_cast<std::size_t>(i)].mass;
 }
 
 void Balancer::reset(const Eigen::VectorXd& q, const Pose& base) noexcept {
@@ -95,6 +110,15 @@ void Balancer::reset(const Eigen::VectorXd& q, const Pose& base) noexcept {
                                kin_.com.z());
   standingHeight_ = base_.p.z();
   stance_ = base_.R;
+}
+
+Eigen::Vector3d Balancer::legMoment() const noexcept {
+  Eigen::Vector3d m = Eigen::Vector3d::Zero();
+  for (const int i : legMoved_) {
+    const Link& link = model_.links[static_cast<std::size_t>(i)];
+    m += link.mass * (kin_.linkPose[static_cast<std::size_t>(i)] * link.com);
+  }
+  return m;
 }
 
 bool Balancer::legsWithinLimits(const Eigen::VectorXd& q, double margin) const noexcept {
@@ -142,6 +166,9 @@ BalanceStatus Balancer::update(Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
   const int nq = model_.nq();
   forwardKinematics(model_, kin_, base_, q);
   computeCenterOfMass(model_, kin_, true);
+  // Within this update only the legs and the base move: the rest's mass moment rides along.
+  restMomentInBase_ = base_.R.transpose() * (kin_.subtreeMoment[0] - legMoment() -
+                                             (totalMass_ - legMass_) * base_.p);
 
   // Leg rates as functions of the base twist: qdot_leg = -L^-1 B V  (feet fixed).
   std::array<Matrix6d, 2> legFromBase;
@@ -150,7 +177,10 @@ BalanceStatus Balancer::update(Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
     const Leg& leg = model_.legs[static_cast<std::size_t>(s)];
     frameJacobian(model_, kin_, leg.soleLink, frameJ_);
     lus[static_cast<std::size_t>(s)].compute(legColumns(frameJ_, leg));
-    if (lus[static_cast<std::size_t>(s)].rcond() < 1e-6) return BalanceStatus::LegSingular;
+    // Singular when the smallest pivot is a millionth of the largest: a cheaper test than
+    // rcond(), whose norm estimate solves the system again.
+    const auto pivots = lus[static_cast<std::size_t>(s)].matrixLU().diagonal().cwiseAbs();
+    if (pivots.minCoeff() < 1e-6 * pivots.maxCoeff()) return BalanceStatus::LegSingular;
     legFromBase[static_cast<std::size_t>(s)] =
         -lus[static_cast<std::size_t>(s)].solve(baseColumnsWorld<6>(frameJ_, nq, base_.R));
   }
@@ -253,8 +283,11 @@ BalanceStatus Balancer::update(Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
     status = tryStep(cogOnly, 0.0) || tryStep(unwind, 0.0) ? BalanceStatus::BaseMotionDropped
                                                            : BalanceStatus::LegLimit;
   }
-  forwardKinematics(model_, kin_, base_, q);
-  computeCenterOfMass(model_, kin_, false);
+  // The COG of the result without the whole robot's kinematics: the legs' links anew, the
+  // rest turned and moved with the base.
+  forwardKinematicsLinks(model_, kin_, base_, q, legFrameLinks_);
+  kin_.com = (base_.R * restMomentInBase_ + (totalMass_ - legMass_) * base_.p + legMoment()) /
+             totalMass_;
   return status;
 }
 

@@ -49,7 +49,7 @@ inline void updateLink(const RobotModel& model, KinematicsData& data,
   const Link& link = model.links[i];
   const Pose& parent = data.linkPose[static_cast<std::size_t>(link.parent)];
   // Most joint frames are only translated from their parent's (URDF rpy 0 0 0).
-  const bool turned = !link.origin.R.isIdentity(0.0);
+  const bool turned = link.origin.R != Eigen::Matrix3d::Identity();
   const Eigen::Matrix3d jointFrame = turned ? Eigen::Matrix3d(parent.R * link.origin.R) : parent.R;
   Pose& pose = data.linkPose[i];
   pose.p = parent.p + parent.R * link.origin.p;

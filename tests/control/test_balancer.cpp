@@ -2,6 +2,7 @@
 // base orientation and height realized by the legs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "alloc_guard.hpp"
@@ -182,6 +183,54 @@ TEST(Balancer, UpdateAllocatesNothing) {
   test::AllocGuard guard;
   for (int tick = 0; tick < 100; ++tick) b.update(s.q, s.qdot, r, kDt);
   EXPECT_EQ(guard.allocations(), 0u);
+}
+
+// The COG after an update is computed from the legs alone (the rest rides with the base): it
+// is the whole robot's COG at the balanced posture, whatever the base and the legs did.
+TEST(Balancer, TheCogAfterAnUpdateIsTheWholeRobotsCogAtTheBalancedPosture) {
+  const RobotModel& m = robot();
+  Stand s = standAtHome(m);
+  Balancer b(m, {});
+  b.reset(s.q, s.base);
+  const int rs = m.coordinateIndex("r_shoulder_p"), waist = m.coordinateIndex("waist_y");
+  KinematicsData kin(m);
+  double worst = 0.0;
+  for (int tick = 0; tick < 300; ++tick) {
+    s.qdot.setZero();
+    s.qdot[rs] = -1.5;
+    s.qdot[waist] = 0.6;
+    for (int j : {rs, waist}) s.q[j] += kDt * s.qdot[j];
+    BalanceRequest r;
+    r.baseOrientation = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    r.baseHeight = b.standingHeight() - 0.05;
+    b.update(s.q, s.qdot, r, kDt);
+    forwardKinematics(m, kin, b.base(), s.q);
+    computeCenterOfMass(m, kin, false);
+    worst = std::max(worst, (b.cog() - kin.com).norm());
+    for (const Leg& leg : m.legs) {
+      const auto sole = static_cast<std::size_t>(leg.soleLink);
+      worst = std::max(worst, (b.kinematics().linkPose[sole].p - kin.linkPose[sole].p).norm());
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+}
+
+// Straight legs: the hip, knee and ankle pitch axes line up and cannot lower the base.
+TEST(Balancer, StraightLegsAreASingularLegJacobian) {
+  const RobotModel& m = robot();
+  Eigen::VectorXd q = m.home;
+  for (const Leg& leg : m.legs) {
+    for (const int c : leg.coordinates) q[c] = 0.0;
+  }
+  Balancer b(m, {});
+  b.reset(q, standingBasePose(m, q));
+  EXPECT_EQ(b.update(q, Eigen::VectorXd::Zero(m.nq()), BalanceRequest{}, kDt),
+            BalanceStatus::LegSingular);
+  Eigen::VectorXd bent = m.home;
+  b.reset(bent, standingBasePose(m, bent));
+  BalanceRequest r;
+  r.baseHeight = b.standingHeight();
+  EXPECT_NE(b.update(bent, Eigen::VectorXd::Zero(m.nq()), r, kDt), BalanceStatus::LegSingular);
 }
 
 }  // namespace

@@ -90,9 +90,15 @@ class Balancer {
   const Eigen::Vector3d& cog() const noexcept { return kin_.com; }
   const Pose& sole(Side s) const noexcept { return soles_[static_cast<std::size_t>(s)]; }
   double standingHeight() const noexcept { return standingHeight_; }
+  /// The kinematics of the last update: the legs' links (legFrameLinks_) at the balanced
+  /// posture; the upper body's links as they were before the step (the next update moves
+  /// them with the base).
   const KinematicsData& kinematics() const noexcept { return kin_; }
 
  private:
+  // Sum of m_i c_i over the links the leg joints move, at kin_'s poses.
+  Eigen::Vector3d legMoment() const noexcept;
+
   /// Newton steps on the sole poses; returns the largest remaining sole error [m + rad].
   double solveLegsOnSoles(Eigen::VectorXd& q) noexcept;
   bool legsWithinLimits(const Eigen::VectorXd& q, double margin) const noexcept;
@@ -104,6 +110,12 @@ class Balancer {
   Eigen::Matrix3d stance_ = Eigen::Matrix3d::Identity();  // base orientation at reset
   std::array<Pose, 2> soles_;
   std::vector<int> legLinks_;  // the links from the base to both soles, parent-first
+  // The links a leg joint moves (feet, toes, covers beyond the soles' chains too) and the
+  // links from the base to them: the end of an update moves only these.
+  std::vector<int> legMoved_, legFrameLinks_;
+  double legMass_ = 0.0, totalMass_ = 0.0;
+  // The rest of the robot turns with the base within an update: its mass moment, base frame.
+  Eigen::Vector3d restMomentInBase_ = Eigen::Vector3d::Zero();
   std::array<Vector6d, 2> previousLegs_{};
   Eigen::Vector3d cogTarget_ = Eigen::Vector3d::Zero();
   double standingHeight_ = 0.0;
