@@ -167,8 +167,8 @@ BalanceStatus Balancer::update(Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
   forwardKinematics(model_, kin_, base_, q);
   computeCenterOfMass(model_, kin_, true);
   // Within this update only the legs and the base move: the rest's mass moment rides along.
-  restMomentInBase_ = base_.R.transpose() * (kin_.subtreeMoment[0] - legMoment() -
-                                             (totalMass_ - legMass_) * base_.p);
+  restMomentInBase_ = base_.R.transpose() *
+                      (kin_.subtreeMoment[0] - legMoment() - (totalMass_ - legMass_) * base_.p);
 
   // Leg rates as functions of the base twist: qdot_leg = -L^-1 B V  (feet fixed).
   std::array<Matrix6d, 2> legFromBase;
@@ -286,8 +286,8 @@ BalanceStatus Balancer::update(Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
   // The COG of the result without the whole robot's kinematics: the legs' links anew, the
   // rest turned and moved with the base.
   forwardKinematicsLinks(model_, kin_, base_, q, legFrameLinks_);
-  kin_.com = (base_.R * restMomentInBase_ + (totalMass_ - legMass_) * base_.p + legMoment()) /
-             totalMass_;
+  kin_.com =
+      (base_.R * restMomentInBase_ + (totalMass_ - legMass_) * base_.p + legMoment()) / totalMass_;
   return status;
 }
 

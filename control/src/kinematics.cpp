@@ -55,7 +55,8 @@ inline void updateLink(const RobotModel& model, KinematicsData& data,
   pose.p = parent.p + parent.R * link.origin.p;
   double sign = 1.0;
   const int k = unitCoordinateAxis(link.axis, sign);
-  data.jointAxisWorld[i] = k >= 0 ? Eigen::Vector3d(sign * jointFrame.col(k)) : jointFrame * link.axis;
+  data.jointAxisWorld[i] =
+      k >= 0 ? Eigen::Vector3d(sign * jointFrame.col(k)) : jointFrame * link.axis;
   const double value =
       link.coordinate >= 0 ? link.multiplier * q[link.coordinate] + link.offset : 0.0;
   switch (link.jointType) {

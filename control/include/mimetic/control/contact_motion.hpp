@@ -110,7 +110,7 @@ class ContactMotionController {
   MarkerController markers_;
   JointImpedanceController impedance_;
   ExternalTorqueEstimator estimator_;
-  KinematicsData kin_;  // at (equilibrium base, q_c): where the touching hand is
+  KinematicsData kin_;           // at (equilibrium base, q_c): where the touching hand is
   std::vector<int> handChains_;  // the links kin_ updates: from the base to both palms
   std::array<HandApproach, 2> approach_;
   std::array<Eigen::Vector3d, 2> approachSide_;

@@ -71,9 +71,9 @@ class ExternalTorqueEstimator {
  private:
   const RobotModel& model_;
   ExternalTorqueParams params_;
-  KinematicsData kin_;          // the sensors' chains only (sensorChains_)
+  KinematicsData kin_;             // the sensors' chains only (sensorChains_)
   std::vector<int> sensorChains_;  // the links from the base to both wrist sensors
-  Eigen::MatrixXd J_;  // 6 x nv
+  Eigen::MatrixXd J_;              // 6 x nv
   std::array<WristWrench, 2> bias_{};
   std::array<Vector6d, 2> external_{};
   std::array<Eigen::Vector3d, 2> cogPrev_{}, cogPrev2_{};
