@@ -29,6 +29,7 @@ add_library(mimetic_learning
   src/interaction/motion_layer.cpp
   src/interaction/interaction_tracker.cpp
   src/interaction/rest_detector.cpp
+  src/interaction/return_detector.cpp
   src/interaction/active_involvement.cpp
   src/hmm/chain.cpp
   src/hmm/gaussian_hmm.cpp

@@ -187,6 +187,7 @@ mimetic_add_test(test_interaction unit
   learning/test_motion_layer.cpp
   learning/test_interaction_tracker.cpp
   learning/test_rest_detector.cpp
+  learning/test_return_detector.cpp
   learning/test_active_involvement.cpp
   WHOLE_SUITES MotionLayer ActiveInvolvement
 )

@@ -28,8 +28,11 @@ hal::can::InProcessEndpointConfig endpoint(const std::string& name) {
   return c;
 }
 
-// A chained interaction picks up its performance this far in (the hands leave home).
-constexpr double kShortcutEntrySeconds = 0.3;
+// A chained interaction picks up its performance from its start, blended from the held pose:
+// the hands draw back part of the way and rise again, as a person's do between two high fives.
+// (Entered 0.3 s in, where the hands are already a third of the way up, a repeat held the hand
+// up throughout: no observer could tell two interactions from one long hold.)
+constexpr double kShortcutEntrySeconds = 0.0;
 
 // The interactions a person starts (the robot answers): the symmetric ones and the requests.
 const std::vector<Motion>& starters() {

@@ -49,6 +49,7 @@ SymbolicLayer::SymbolicLayer(const mocap::MarkerSet& set,
       features_(set),
       recognizer_(motions),
       rest_(set),
+      return_(set),
       tracker_(interactions, answeringRobot()),
       positions_(set.markers.size(), Eigen::Vector3d::Zero()),
       visible_(set.markers.size(), 0),
@@ -96,12 +97,18 @@ void SymbolicLayer::process(const hal::MocapFrame& frame) {
   if (!features_.update(positions_.data(), visible_.data(), values_.data(), mask_.data())) return;
   const interaction::MotionEstimate& e = recognizer_.update(values_.data(), mask_.data());
   const bool resting = rest_.update(values_.data(), mask_.data());
-  if (resting) features_.reanchor();  // the next action is measured from this rest pose
+  // A hand drawn back after an interaction, home or not: the end of that interaction's segment
+  // (a short-cut into the next, or a repeat of the same, starts a new one).
+  const bool returning = return_.update(values_.data(), mask_.data());
+  if (resting) {
+    features_.reanchor();  // the next action is measured from this rest pose
+    return_.reset();
+  }
   const int home = interaction::motionLabel(mocap::Motion::HomePositioning);
   // Until the rest detector's and the recognizer's windows have filled, a label is a guess from
   // a few frames: the partner counts as at rest (they start the session standing still).
   const bool warmingUp = stats_.frames < kWarmUpFrames;
-  label_ = resting || warmingUp                               ? home
+  label_ = resting || returning || warmingUp                  ? home
            : e.verdict == interaction::MotionVerdict::Known   ? e.label
            : e.verdict == interaction::MotionVerdict::Unknown ? interaction::kUnknownLabel
                                                               : -1;

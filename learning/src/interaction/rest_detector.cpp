@@ -9,29 +9,16 @@
 
 namespace mimetic::interaction {
 
-namespace {
-
-int featureOffset(const mocap::MarkerSet& set, const char* id) {
-  const int marker = set.index(id);
-  for (std::size_t k = 0; k < set.upperBody.size(); ++k) {
-    if (set.upperBody[k] == marker) return mocap::kBaseFeatureDims + 3 * static_cast<int>(k);
-  }
-  throw std::invalid_argument("rest detector: marker set '" + set.name + "' has no upper-body " +
-                              "marker '" + id + "'");
-}
-
-}  // namespace
-
 RestDetector::RestDetector(const mocap::MarkerSet& set, const RestOptions& options)
     : options_(options) {
   if (options.window < 2 || !(options.stillRange > 0.0) || !(options.handsNearBody > 0.0)) {
     throw std::invalid_argument("rest detector: window >= 2, stillRange and handsNearBody > 0");
   }
   dims_ = mocap::kBaseFeatureDims + 3 * static_cast<int>(set.upperBody.size());
-  rh_ = featureOffset(set, "r_hand");
-  lh_ = featureOffset(set, "l_hand");
-  rs_ = featureOffset(set, "r_shoulder");
-  ls_ = featureOffset(set, "l_shoulder");
+  rh_ = mocap::upperBodyFeatureOffset(set, "r_hand");
+  lh_ = mocap::upperBodyFeatureOffset(set, "l_hand");
+  rs_ = mocap::upperBodyFeatureOffset(set, "r_shoulder");
+  ls_ = mocap::upperBodyFeatureOffset(set, "l_shoulder");
   ring_.assign(static_cast<std::size_t>(options.window) * static_cast<std::size_t>(dims_),
                std::numeric_limits<double>::quiet_NaN());
 }

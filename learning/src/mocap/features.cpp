@@ -94,6 +94,15 @@ Eigen::Vector4d continuousQuaternion(const Eigen::Vector4d& q, const Eigen::Vect
   return q.dot(previous) < 0.0 ? Eigen::Vector4d(-q) : q;
 }
 
+int upperBodyFeatureOffset(const MarkerSet& set, const char* id) {
+  const int marker = set.index(id);
+  for (std::size_t k = 0; k < set.upperBody.size(); ++k) {
+    if (set.upperBody[k] == marker) return kBaseFeatureDims + 3 * static_cast<int>(k);
+  }
+  throw std::invalid_argument("marker set '" + set.name + "' has no upper-body marker '" + id +
+                              "'");
+}
+
 FeatureSequence extractFeatures(const MarkerSequence& seq, const MarkerSet& set) {
   FeatureSequence out;
   out.rateHz = seq.rateHz;

@@ -18,6 +18,7 @@
 #include "mimetic/learning/interaction/motion_layer.hpp"
 #include "mimetic/learning/interaction/paper_interactions.hpp"
 #include "mimetic/learning/interaction/rest_detector.hpp"
+#include "mimetic/learning/interaction/return_detector.hpp"
 #include "mimetic/learning/mocap/features.hpp"
 
 namespace mimetic::firmware::daemon {
@@ -70,6 +71,7 @@ class SymbolicLayer {
   mocap::OnlineFeatureExtractor features_;
   interaction::OnlineMotionRecognizer recognizer_;
   interaction::RestDetector rest_;
+  interaction::ReturnDetector return_;  // a hand drawn back between chained interactions
   interaction::InteractionTracker tracker_;
   std::vector<Eigen::Vector3d> positions_;
   std::vector<std::uint8_t> visible_;

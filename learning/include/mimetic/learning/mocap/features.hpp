@@ -52,6 +52,10 @@ struct FeatureSequence {
   }
 };
 
+/// The feature offset of upper-body marker `id`'s x coordinate (y, z follow). Throws
+/// std::invalid_argument, naming the set and the marker, when it is not an upper-body marker.
+int upperBodyFeatureOffset(const MarkerSet& set, const char* id);
+
 /// Extracts the features of a recording in set order (applyMapping).
 FeatureSequence extractFeatures(const MarkerSequence& seq, const MarkerSet& set);
 
