@@ -8,7 +8,9 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <optional>
 
+#include "mimetic/firmware/daemon/partner_arm_reach.hpp"
 #include "mimetic/firmware/rt/tick_clock.hpp"
 #include "mimetic/hal/mocap_stream.hpp"
 #include "mimetic/learning/interaction/paper_interactions.hpp"
@@ -265,28 +267,16 @@ void SimulatedPartner::run() {
   int holdFrame = 0;
   bool met = false;
   bool meetRight = true, meetLeft = false;  // the partner's hands that meet the robot's
-  // How far the person reaches with each arm (right, left) towards the robot's hands while
-  // holding theirs out, and back afterwards; armWeight[k][h]: how much of arm h's reach moves
-  // marker k (the hand and forearm all of it, the elbow half, the upper arm a quarter).
-  std::array<Eigen::Vector3d, 2> reach{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-  std::vector<std::array<double, 2>> armWeight(pos.size(), {0.0, 0.0});
-  for (int h = 0; h < 2; ++h) {
-    const std::string side = h == 0 ? "r_" : "l_";
-    for (const auto& [name, w] : {std::pair<const char*, double>{"hand", 1.0},
-                                  {"wrist_a", 1.0},
-                                  {"wrist_b", 1.0},
-                                  {"forearm", 1.0},
-                                  {"elbow", 0.5},
-                                  {"upper_arm", 0.25}}) {
-      const int k = set_.index(side + name);
-      if (k >= 0) armWeight[static_cast<std::size_t>(k)][static_cast<std::size_t>(h)] = w;
-    }
-  }
-  const auto reached = [&](int k) {
-    const auto& w = armWeight[static_cast<std::size_t>(k)];
-    return Eigen::Vector3d(w[0] * reach[0] + w[1] * reach[1]);
-  };
-  std::array<bool, 2> touched{false, false};  // this meeting palm touched a robot palm, this hold
+  // The arms reaching for the robot's hands while holding theirs out (partner_arm_reach.hpp).
+  ArmReachOptions ro;
+  ro.reachRange = options_.reachRange;
+  ro.reachSpeed = options_.reachSpeed;
+  ro.reachGain = options_.reachGain;
+  ro.maxReach = options_.maxReach;
+  ro.meetDistance = options_.meetDistance;
+  ro.touchDistance = options_.touchDistance;
+  PartnerArmReach arms(set_, ro);
+  const auto reached = [&](int k) { return arms.offset(k); };
   std::vector<Eigen::Vector3d> blendFrom(pos.size(), Eigen::Vector3d::Zero());
   std::int64_t blendStart = -1;
 
@@ -396,41 +386,17 @@ void SimulatedPartner::run() {
       }
       return closest;
     };
-    // One period's reach towards the robot (the pose in p): each meeting palm towards
-    // touching the nearest robot palm that is reaching out (within reachRange), at up to
-    // reachSpeed, within maxReach of the held pose. An arm's reach ends, for the hold, once
-    // its palm has touched (the other may still be on its way).
+    // One period's reach towards the robot from the held pose in p, for the meeting palms.
     const auto reachTowardsRobot = [&](const std::vector<Eigen::Vector3d>& p) {
-      const double dt = static_cast<double>(period) * 1e-9;
-      std::array<Eigen::Vector3d, 2> step{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-      for (int h = 0; h < 2; ++h) {
-        if (!(h == 0 ? meetRight : meetLeft) || touched[static_cast<std::size_t>(h)]) continue;
-        const Eigen::Vector3d palm = palmOf(set_, p, h == 0);
-        double best = options_.reachRange;
-        for (int side = 0; side < 2; ++side) {
-          if (!reaching(side)) continue;
-          const Eigen::Vector3d r =
+      std::array<std::optional<Eigen::Vector3d>, 2> robotPalms;
+      for (int side = 0; side < 2; ++side) {
+        if (reaching(side)) {
+          robotPalms[static_cast<std::size_t>(side)] =
               Eigen::Vector3d::Map(robot.p[static_cast<std::size_t>(side)].data());
-          const double d = (palm - r).norm();
-          if (d < best && d > 1e-9) {
-            best = d;
-            // towards touching: the palm centres half the meet distance apart
-            step[static_cast<std::size_t>(h)] =
-                options_.reachGain * dt * (r - palm) * (1.0 - 0.5 * options_.meetDistance / d);
-          }
-        }
-        if (best < options_.touchDistance) {
-          touched[static_cast<std::size_t>(h)] = true;
-          step[static_cast<std::size_t>(h)].setZero();
         }
       }
-      for (int h = 0; h < 2; ++h) {
-        Eigen::Vector3d& st = step[static_cast<std::size_t>(h)];
-        if (st.norm() > options_.reachSpeed * dt) st *= options_.reachSpeed * dt / st.norm();
-        Eigen::Vector3d& r = reach[static_cast<std::size_t>(h)];
-        r += st;
-        if (r.norm() > options_.maxReach) r *= options_.maxReach / r.norm();
-      }
+      arms.reachTowards({palmOf(set_, p, true), palmOf(set_, p, false)}, {meetRight, meetLeft},
+                        robotPalms, static_cast<double>(period) * 1e-9);
     };
     const mocap::MarkerSequence* source = &cleanClip;
     int frame = 0;
@@ -456,7 +422,7 @@ void SimulatedPartner::run() {
         const double closest = closestToRobot(clip, frame);
         if (frame >= holdFrame || closest < options_.meetDistance + 0.03) {
           phase = Phase::Hold;
-          touched = {false, false};
+          arms.beginHold();
           holdStart = now;
           holdFrame = frame;
         }
@@ -509,13 +475,7 @@ void SimulatedPartner::run() {
         frameTime = 0.0;
       }
     }
-    if (phase != Phase::Hold) {  // the arms back into the performance, at the reach's speed
-      const double back = options_.reachSpeed * static_cast<double>(period) * 1e-9;
-      for (Eigen::Vector3d& r : reach) {
-        r = r.norm() > back ? Eigen::Vector3d(r * (1.0 - back / r.norm()))
-                            : Eigen::Vector3d::Zero();
-      }
-    }
+    if (phase != Phase::Hold) arms.withdraw(static_cast<double>(period) * 1e-9);
     PartnerPalms palms;
     const double blend = blendStart >= 0
                              ? static_cast<double>(now - blendStart) * 1e-9 / options_.blendSeconds

@@ -5,6 +5,7 @@ target_sources(mimetic_firmware PRIVATE
   src/daemon/damping_worker.cpp
   src/daemon/symbolic_layer.cpp
   src/daemon/simulation.cpp
+  src/daemon/partner_arm_reach.cpp
   src/daemon/plant_process_world.cpp
   src/daemon/daemon_shell.cpp
   src/daemon/demonstration_recorder.cpp
