@@ -65,6 +65,14 @@ std::string hex4(unsigned v) {
 
 }  // namespace
 
+canopen::BootTiming plantProcessBootTiming() noexcept {
+  canopen::BootTiming t;
+  t.bootUpTimeoutNs = 10'000'000'000;  // the plant process may still be starting
+  t.sdoTimeoutNs = 2'000'000'000;      // user-mode Linux on a loaded host answers late
+  t.operationalTimeoutNs = 3'000'000'000;
+  return t;
+}
+
 RobotIo::RobotIo(const bus::CanConfig& config, const ChannelFactory& channels,
                  const RobotIoOptions& options)
     : config_(config), options_(options) {

@@ -97,9 +97,7 @@ class PlantProcess {
 
 RobotIoOptions hilOptions() {
   RobotIoOptions o;
-  o.boot.bootUpTimeoutNs = 10'000'000'000;  // the plant process may still be starting
-  o.boot.sdoTimeoutNs = 2'000'000'000;      // user-mode Linux on a loaded host answers late
-  o.boot.operationalTimeoutNs = 3'000'000'000;
+  o.boot = plantProcessBootTiming();
   o.ftTimeoutNs = 500'000'000;  // lock-step: a reply is late, never lost
   return o;
 }

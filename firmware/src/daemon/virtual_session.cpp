@@ -32,9 +32,7 @@ SessionReport runVirtualSession(const DaemonConfig& config, const VirtualSession
     // The plant process answers on real time (and late under user-mode Linux): the boot runs
     // on the system clock with generous timeouts, and virtual time continues from its end.
     hal::RobotIoOptions ro;
-    ro.boot.bootUpTimeoutNs = 10'000'000'000;
-    ro.boot.sdoTimeoutNs = 2'000'000'000;
-    ro.boot.operationalTimeoutNs = 3'000'000'000;
+    ro.boot = hal::plantProcessBootTiming();
     io = std::make_unique<hal::RobotIo>(models->can, hal::socketCanChannels(), ro);
     hal::canopen::BootClock boot = hal::canopen::systemBootClock();
     boot.log = [&](const std::string& line) {

@@ -43,6 +43,10 @@ struct RobotIoOptions {
   std::uint32_t ftTimeoutLimit = 3;  ///< consecutive F/T timeouts that make a sensor silent
 };
 
+/// Boot timeouts for drives emulated by another process (mimetic-plant over SocketCAN): it may
+/// still be starting, and under user-mode Linux on a loaded host it answers late.
+canopen::BootTiming plantProcessBootTiming() noexcept;
+
 /// One wrist sensor's latest state.
 struct SensorState {
   ft::NetCanOemReader::Status status = ft::NetCanOemReader::Status::Idle;  ///< of the last read
