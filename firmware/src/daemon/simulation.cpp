@@ -10,7 +10,6 @@
 #include <ctime>
 #include <optional>
 
-#include "mimetic/firmware/daemon/partner_arm_reach.hpp"
 #include "mimetic/firmware/rt/tick_clock.hpp"
 #include "mimetic/hal/mocap_stream.hpp"
 #include "mimetic/learning/interaction/paper_interactions.hpp"
@@ -268,14 +267,9 @@ void SimulatedPartner::run() {
   bool met = false;
   bool meetRight = true, meetLeft = false;  // the partner's hands that meet the robot's
   // The arms reaching for the robot's hands while holding theirs out (partner_arm_reach.hpp).
-  ArmReachOptions ro;
-  ro.reachRange = options_.reachRange;
-  ro.reachSpeed = options_.reachSpeed;
-  ro.reachGain = options_.reachGain;
-  ro.maxReach = options_.maxReach;
-  ro.meetDistance = options_.meetDistance;
-  ro.touchDistance = options_.touchDistance;
-  PartnerArmReach arms(set_, ro);
+  ArmReachOptions reachOptions = options_.reach;
+  reachOptions.meetDistance = options_.meetDistance;  // the one meet distance of the partner
+  PartnerArmReach arms(set_, reachOptions);
   const auto reached = [&](int k) { return arms.offset(k); };
   std::vector<Eigen::Vector3d> blendFrom(pos.size(), Eigen::Vector3d::Zero());
   std::int64_t blendStart = -1;

@@ -29,6 +29,7 @@
 
 #include "mimetic/control/standing_base.hpp"
 #include "mimetic/firmware/daemon/firmware_loop.hpp"
+#include "mimetic/firmware/daemon/partner_arm_reach.hpp"
 #include "mimetic/hal/can/inprocess_bus.hpp"
 #include "mimetic/hal/udp_socket.hpp"
 #include "mimetic/plant/plant.hpp"
@@ -124,18 +125,15 @@ struct PartnerOptions {
   double placeJitter = 0.08;            ///< [m] per horizontal axis, uniform
   double holdTimeout = 3.0;             ///< [s] holding the hands out for the robot
   double meetDistance = 0.07;           ///< [m] palm to palm counts as met
-  /// Holding their hands out, a person reaches with each meeting arm towards the robot hand
-  /// nearest to it (closer than reachRange [m]), at up to reachSpeed [m/s] (first order,
-  /// reachGain [1/s]), no farther than maxReach [m] from the held pose, until all its meeting
-  /// palms have touched (touchDistance); the arms go back into the performance afterwards.
-  /// The arm alone moves (hand and forearm, half at the elbow): moving the whole body moved
-  /// the pelvis, the feature's base, and the recognizer read the lean as a new action.
-  double reachRange = 0.35, reachSpeed = 0.15, reachGain = 2.0, maxReach = 0.25;
+  /// Holding their hands out, a person reaches with each meeting arm for the robot's hands
+  /// (partner_arm_reach.hpp; its meetDistance is this one's). The arm alone moves: moving the
+  /// whole body moved the pelvis, the feature's base, and the recognizer read the lean as a
+  /// new action.
+  ArmReachOptions reach;
   /// [m] how far from the nominal partner's place a person stands to bring their own meeting
   /// palms where the nominal partner's were (horizontally; the height is matched).
   double maxStepFromNominal = 0.15;
-  double touchDistance = 0.045;  ///< [m] palm centres this close touch (the reach ends)
-  std::uint16_t port = 0;        ///< the daemon's mocap port on 127.0.0.1
+  std::uint16_t port = 0;  ///< the daemon's mocap port on 127.0.0.1
   /// Short-cut connections: the next interaction starts straight from the last one's held
   /// hands, without returning home or resting (the paper's two failures, sec. 6.4).
   bool shortcuts = false;
