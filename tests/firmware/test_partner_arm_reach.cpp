@@ -7,18 +7,12 @@
 #include <array>
 #include <optional>
 
+#include "marker_sets.hpp"
 #include "mimetic/firmware/daemon/partner_arm_reach.hpp"
 #include "mimetic/learning/mocap/marker_set.hpp"
-#include "paths.hpp"
 
 namespace mimetic::firmware::daemon {
 namespace {
-
-const mocap::MarkerSet& markerSet() {
-  static const mocap::MarkerSet set =
-      mocap::loadMarkerSet(test::source("config/markers/upper_body_20.yaml"));
-  return set;
-}
 
 constexpr double kDt = 0.01;
 using RobotPalms = std::array<std::optional<Eigen::Vector3d>, 2>;
@@ -34,7 +28,7 @@ void hold(PartnerArmReach& arms, const Eigen::Vector3d& held, const RobotPalms& 
 
 TEST(PartnerArmReach, ReachesTheNearestRobotPalmBoundedInSpeedUntilTouched) {
   ArmReachOptions o;
-  PartnerArmReach arms(markerSet(), o);
+  PartnerArmReach arms(test::defaultMarkerSet(), o);
   const Eigen::Vector3d held(0.0, 0.0, 1.2);
   const RobotPalms robot = {Eigen::Vector3d(0.20, 0.0, 1.2), Eigen::Vector3d(0.0, 0.0, 1.5)};
   hold(arms, held, robot, 1);
@@ -62,21 +56,21 @@ TEST(PartnerArmReach, ReachesTheNearestRobotPalmBoundedInSpeedUntilTouched) {
 
 TEST(PartnerArmReach, NoFartherThanMaxReachAndNotForFarOrNoRobotPalms) {
   ArmReachOptions o;
-  PartnerArmReach arms(markerSet(), o);
+  PartnerArmReach arms(test::defaultMarkerSet(), o);
   const Eigen::Vector3d held(0.0, 0.0, 1.2);
   // 0.33 m away (inside reachRange), but the palm may not come more than maxReach out: it
   // stops 8 cm short and never touches.
   hold(arms, held, {Eigen::Vector3d(0.33, 0.0, 1.2), std::nullopt}, 500);
   EXPECT_NEAR(arms.reach(0).norm(), o.maxReach, 1e-12);
   EXPECT_FALSE(arms.touched(0));
-  PartnerArmReach far(markerSet(), o);
+  PartnerArmReach far(test::defaultMarkerSet(), o);
   hold(far, held, {Eigen::Vector3d(0.40, 0.0, 1.2), std::nullopt}, 50);  // beyond reachRange
   hold(far, held, {std::nullopt, std::nullopt}, 50);                     // none reaching out
   EXPECT_EQ(far.reach(0), Eigen::Vector3d::Zero());
 }
 
 TEST(PartnerArmReach, TheArmsMarkersMoveByTheirShareAndGoBackAtReachSpeed) {
-  const mocap::MarkerSet& set = markerSet();
+  const mocap::MarkerSet& set = test::defaultMarkerSet();
   ArmReachOptions o;
   PartnerArmReach arms(set, o);
   hold(arms, Eigen::Vector3d(0.0, 0.0, 1.2), {Eigen::Vector3d(0.30, 0.0, 1.2), std::nullopt}, 100);

@@ -7,21 +7,15 @@
 
 #include <cstdio>
 
+#include "marker_sets.hpp"
 #include "mimetic/learning/interaction/active_involvement.hpp"
 #include "mimetic/learning/interaction/interaction_tracker.hpp"
 #include "mimetic/learning/interaction/paper_interactions.hpp"
-#include "paths.hpp"
 
 namespace mimetic::interaction {
 namespace {
 
 using mocap::Motion;
-
-const mocap::MarkerSet& markerSet() {
-  static const mocap::MarkerSet set =
-      mocap::loadMarkerSet(test::source("config/markers/upper_body_20.yaml"));
-  return set;
-}
 
 const MotionPrimitiveLibrary& motionLibrary() {
   static const MotionPrimitiveLibrary lib = MotionPrimitiveLibrary::train({});
@@ -32,7 +26,7 @@ const ActiveInvolvementData& involvement() {
   static const ActiveInvolvementData data = [] {
     ActiveInvolvementOptions o;
     o.repetitions = 2;
-    return learnByActiveInvolvement(motionLibrary(), markerSet(), o);
+    return learnByActiveInvolvement(motionLibrary(), test::defaultMarkerSet(), o);
   }();
   return data;
 }
@@ -74,8 +68,9 @@ TEST(ActiveInvolvement, FreshPeopleStartInteractionsAndTheRobotAnswers) {
     for (unsigned person = 0; person < 3; ++person) {
       // A person who has not been seen starts the interaction; the robot is at rest.
       const FacingPair pair = facingPair(Motion::HomePositioning, 900 + person, m, 700 + person,
-                                         Correspondence::None, markerSet());
-      const std::vector<int> labels = recognizePartner(pair, motionLibrary(), markerSet());
+                                         Correspondence::None, test::defaultMarkerSet());
+      const std::vector<int> labels =
+          recognizePartner(pair, motionLibrary(), test::defaultMarkerSet());
       InteractionTracker tracker(lib);
       int answered = -1, last = motionLabel(Motion::HomePositioning);
       for (std::size_t f = 0; f < labels.size(); f += 10) {

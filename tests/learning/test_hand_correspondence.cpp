@@ -8,19 +8,13 @@
 #include <cstdio>
 #include <numbers>
 
+#include "marker_sets.hpp"
 #include "mimetic/learning/interaction/hand_correspondence.hpp"
 #include "mimetic/learning/mocap/marker_set.hpp"
 #include "mimetic/learning/mocap/synthetic_human.hpp"
-#include "paths.hpp"
 
 namespace mimetic::interaction {
 namespace {
-
-const mocap::MarkerSet& markerSet() {
-  static const mocap::MarkerSet set =
-      mocap::loadMarkerSet(test::source("config/markers/upper_body_20.yaml"));
-  return set;
-}
 
 // The frame whose hand (r_hand, l_hand midpoint for two-hand motions) is farthest forward (+x).
 int peakFrame(const mocap::MarkerSequence& s, int marker) {
@@ -39,7 +33,7 @@ int peakFrame(const mocap::MarkerSequence& s, int marker) {
 // the same motion turned to face it, placed so that the two right hands meet at their peaks (the
 // partner's clip shifted in time to match). Hands in the self's starting pelvis frame.
 HandPaths facingPair(mocap::Motion motion, unsigned seed = 11) {
-  const mocap::MarkerSet& set = markerSet();
+  const mocap::MarkerSet& set = test::defaultMarkerSet();
   mocap::SynthesisOptions a = mocap::randomSubject(motion, seed);
   mocap::SynthesisOptions b = mocap::randomSubject(motion, seed + 1000);
   for (auto* o : {&a, &b}) {

@@ -8,26 +8,20 @@
 #include <random>
 #include <vector>
 
+#include "marker_sets.hpp"
 #include "mimetic/learning/interaction/rest_detector.hpp"
 #include "mimetic/learning/mocap/features.hpp"
 #include "mimetic/learning/mocap/marker_set.hpp"
 #include "mimetic/learning/mocap/synthetic_human.hpp"
-#include "paths.hpp"
 
 namespace mimetic::interaction {
 namespace {
-
-const mocap::MarkerSet& markerSet() {
-  static const mocap::MarkerSet set =
-      mocap::loadMarkerSet(test::source("config/markers/upper_body_20.yaml"));
-  return set;
-}
 
 // A feature frame of a person standing with the hands at `rightHand` / `leftHand` (base frame),
 // every other upper-body marker at a fixed place, plus noise.
 std::vector<double> frame(const Eigen::Vector3d& rightHand, const Eigen::Vector3d& leftHand,
                           std::mt19937& rng, double noise = 0.002) {
-  const mocap::MarkerSet& set = markerSet();
+  const mocap::MarkerSet& set = test::defaultMarkerSet();
   std::normal_distribution<double> n(0.0, noise);
   std::vector<double> f(
       static_cast<std::size_t>(mocap::kBaseFeatureDims + 3 * set.upperBody.size()), 0.0);
@@ -45,7 +39,7 @@ std::vector<double> frame(const Eigen::Vector3d& rightHand, const Eigen::Vector3
 }
 
 TEST(RestDetector, StillWithTheHandsDownIsRest) {
-  RestDetector rest(markerSet());
+  RestDetector rest(test::defaultMarkerSet());
   std::mt19937 rng(1);
   const Eigen::Vector3d r(0.02, -0.22, -0.1), l(0.02, 0.22, -0.1);
   bool atRest = false;
@@ -56,7 +50,7 @@ TEST(RestDetector, StillWithTheHandsDownIsRest) {
 }
 
 TEST(RestDetector, MovingHandsAreNotRest) {
-  RestDetector rest(markerSet());
+  RestDetector rest(test::defaultMarkerSet());
   std::mt19937 rng(2);
   bool any = false;
   for (int t = 0; t < 100; ++t) {
@@ -70,7 +64,7 @@ TEST(RestDetector, AHeldHighFiveOrLowFiveIsNotRest) {
   std::mt19937 rng(3);
   for (const Eigen::Vector3d& hand : {Eigen::Vector3d(0.3, -0.2, 0.8),       // up: high five
                                       Eigen::Vector3d(0.45, -0.15, 0.0)}) {  // forward: low five
-    RestDetector rest(markerSet());
+    RestDetector rest(test::defaultMarkerSet());
     bool any = false;
     for (int t = 0; t < 60; ++t) {
       any = rest.update(frame(hand, {0.02, 0.22, -0.1}, rng).data(), nullptr) || any;
@@ -85,7 +79,7 @@ TEST(RestDetector, AHeldHighFiveOrLowFiveIsNotRest) {
 // (hand-to-base distance) the session's partner never rested and the interaction layer never
 // saw the next interaction start.
 TEST(RestDetector, EverySyntheticPersonBackHomeIsAtRest) {
-  const mocap::MarkerSet& set = markerSet();
+  const mocap::MarkerSet& set = test::defaultMarkerSet();
   int resting = 0;
   double widest = 0.0;
   constexpr int kPeople = 40;
@@ -127,10 +121,10 @@ TEST(RestDetector, EverySyntheticPersonBackHomeIsAtRest) {
 }
 
 TEST(RestDetector, HiddenHandsAreNotRestAndBadOptionsAreRefused) {
-  RestDetector rest(markerSet());
+  RestDetector rest(test::defaultMarkerSet());
   std::mt19937 rng(4);
   std::vector<std::uint8_t> mask(67, 1);
-  const mocap::MarkerSet& set = markerSet();
+  const mocap::MarkerSet& set = test::defaultMarkerSet();
   for (std::size_t k = 0; k < set.upperBody.size(); ++k) {
     if (set.markers[static_cast<std::size_t>(set.upperBody[k])].id == "r_hand") {
       for (int a = 0; a < 3; ++a) mask[static_cast<std::size_t>(7 + 3 * k + a)] = 0;
@@ -144,7 +138,7 @@ TEST(RestDetector, HiddenHandsAreNotRestAndBadOptionsAreRefused) {
   EXPECT_FALSE(any);  // the right hand is not seen: no claim of rest
   RestOptions o;
   o.window = 1;
-  EXPECT_THROW(RestDetector(markerSet(), o), std::invalid_argument);
+  EXPECT_THROW(RestDetector(test::defaultMarkerSet(), o), std::invalid_argument);
 }
 
 }  // namespace

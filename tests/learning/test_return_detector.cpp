@@ -7,24 +7,18 @@
 #include <stdexcept>
 #include <vector>
 
+#include "marker_sets.hpp"
 #include "mimetic/learning/interaction/return_detector.hpp"
 #include "mimetic/learning/mocap/features.hpp"
 #include "mimetic/learning/mocap/marker_set.hpp"
-#include "paths.hpp"
 
 namespace mimetic::interaction {
 namespace {
 
-const mocap::MarkerSet& markerSet() {
-  static const mocap::MarkerSet set =
-      mocap::loadMarkerSet(test::source("config/markers/upper_body_20.yaml"));
-  return set;
-}
-
 // A feature frame with the right hand at `rightHand` (base frame), the left hanging, the
 // shoulders at their place and every other upper-body marker on the trunk.
 std::vector<double> frame(const Eigen::Vector3d& rightHand) {
-  const mocap::MarkerSet& set = markerSet();
+  const mocap::MarkerSet& set = test::defaultMarkerSet();
   std::vector<double> f(
       static_cast<std::size_t>(mocap::kBaseFeatureDims + 3 * set.upperBody.size()), 0.0);
   f[3] = 1.0;
@@ -55,7 +49,7 @@ int move(ReturnDetector& d, const Eigen::Vector3d& a, const Eigen::Vector3d& b, 
 }
 
 TEST(ReturnDetector, ARaiseAndAHoldAreNoReturn) {
-  ReturnDetector d(markerSet());
+  ReturnDetector d(test::defaultMarkerSet());
   EXPECT_EQ(move(d, kHanging, kHanging, 20), 0);
   EXPECT_EQ(move(d, kHanging, kHighFive, 60), 0);    // up in 0.6 s
   EXPECT_EQ(move(d, kHighFive, kHighFive, 200), 0);  // held 2 s
@@ -63,7 +57,7 @@ TEST(ReturnDetector, ARaiseAndAHoldAreNoReturn) {
 
 TEST(ReturnDetector, DrawingTheRaisedHandBackIsAReturnForAtLeastMinFrames) {
   ReturnOptions o;
-  ReturnDetector d(markerSet(), o);
+  ReturnDetector d(test::defaultMarkerSet(), o);
   move(d, kHanging, kHanging, 20);
   move(d, kHanging, kHighFive, 60);
   move(d, kHighFive, kHighFive, 50);
@@ -81,7 +75,7 @@ TEST(ReturnDetector, DrawingTheRaisedHandBackIsAReturnForAtLeastMinFrames) {
 }
 
 TEST(ReturnDetector, AWobbleOrASlowReachAtTheHoldIsNoReturn) {
-  ReturnDetector d(markerSet());
+  ReturnDetector d(test::defaultMarkerSet());
   move(d, kHanging, kHanging, 20);
   move(d, kHanging, kHighFive, 60);
   // 8 cm back quickly (under minDrop), and 20 cm at 0.15 m/s (under minSpeed): both part of a
@@ -94,7 +88,7 @@ TEST(ReturnDetector, AWobbleOrASlowReachAtTheHoldIsNoReturn) {
 }
 
 TEST(ReturnDetector, AHandNeverRaisedDoesNotReturnAndResetEndsAReturn) {
-  ReturnDetector d(markerSet());
+  ReturnDetector d(test::defaultMarkerSet());
   const Eigen::Vector3d low(0.10, -0.19, 0.0);  // 0.14 m out: under minPeak
   move(d, kHanging, kHanging, 20);
   move(d, kHanging, low, 20);
@@ -107,19 +101,19 @@ TEST(ReturnDetector, AHandNeverRaisedDoesNotReturnAndResetEndsAReturn) {
 }
 
 TEST(ReturnDetector, UnseenHandsAreNoReturnAndBadOptionsAndSetsAreRefused) {
-  ReturnDetector d(markerSet());
+  ReturnDetector d(test::defaultMarkerSet());
   move(d, kHanging, kHanging, 20);
   move(d, kHanging, kHighFive, 60);
   std::vector<std::uint8_t> mask(frame(kHanging).size(), 0);
   EXPECT_FALSE(d.update(frame(kHanging).data(), mask.data()));
   ReturnOptions bad;
   bad.minDrop = 0.0;
-  EXPECT_THROW(ReturnDetector(markerSet(), bad), std::invalid_argument);
+  EXPECT_THROW(ReturnDetector(test::defaultMarkerSet(), bad), std::invalid_argument);
   bad = {};
   bad.speedFrames = 0;
-  EXPECT_THROW(ReturnDetector(markerSet(), bad), std::invalid_argument);
+  EXPECT_THROW(ReturnDetector(test::defaultMarkerSet(), bad), std::invalid_argument);
   try {
-    mocap::MarkerSet set = markerSet();
+    mocap::MarkerSet set = test::defaultMarkerSet();
     set.upperBody.clear();
     ReturnDetector r(set);
     FAIL() << "a set without upper-body hands is refused";
