@@ -63,6 +63,22 @@ function(mimetic_precompile target)
   endif()
 endfunction()
 
+# Unity builds (the asan preset): each target's sources compiled in batches of up to 12 per
+# translation unit, so Eigen's templates are instantiated and instrumented once per batch rather
+# than once per file: half of a clean ASan build's CPU time on two cores. Off in dev and release,
+# where every file must compile on its own. Sources whose file-local helpers share a name with
+# another file's (`require`, `kDt`, ...) are left out of the batches with mimetic_no_unity(), test
+# binaries with several such helpers are built file by file (UNITY_BUILD OFF).
+option(MIMETIC_UNITY "Compile each target's sources in batches (unity build)" OFF)
+if(MIMETIC_UNITY)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 12)
+endif()
+# mimetic_no_unity(sources...): these files of the current directory compile on their own.
+function(mimetic_no_unity)
+  set_source_files_properties(${ARGN} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endfunction()
+
 # Where the real recordings and robot models live (tests label `realdata` skip without it).
 set(MIMETIC_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Shared real data folder")
 

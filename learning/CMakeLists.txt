@@ -43,6 +43,9 @@ add_library(mimetic_learning
   src/hmm/extension.cpp
 )
 add_library(mimetic::learning ALIAS mimetic_learning)
+# Their own file-local require() and kDt: compiled on their own in unity builds.
+mimetic_no_unity(src/hmm/discrete_hmm.cpp src/hmm/extension.cpp src/hmm/online_recognizer.cpp
+  src/interaction/motion_layer.cpp src/contact/primitive_references.cpp)
 mimetic_precompile(mimetic_learning <Eigen/Dense>)
 target_include_directories(mimetic_learning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mimetic_learning PUBLIC mimetic::control mimetic::model_loader

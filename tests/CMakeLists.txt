@@ -117,6 +117,9 @@ mimetic_add_test(test_control unit
   control/test_contact_motion.cpp
   control/test_standing_base.cpp
 )
+# File-local helpers of the same name (kDt, robot(), ...): these compile on their own.
+mimetic_no_unity(control/test_balancer.cpp control/test_external_torque.cpp
+  control/test_hand_spring.cpp control/test_impedance.cpp)
 mimetic_add_test(test_loader unit
   loader/test_yaml_node.cpp
   loader/test_urdf_errors.cpp
@@ -131,6 +134,8 @@ mimetic_add_test(test_mocap unit
   learning/test_synthetic_human.cpp
 )
 target_link_libraries(test_mocap PRIVATE mimetic::learning)
+mimetic_no_unity(learning/test_asf_amc.cpp learning/test_features.cpp
+  learning/test_synthetic_human.cpp)
 mimetic_add_test(test_hmm unit
   learning/test_hmm.cpp
   learning/test_hmm_synthetic.cpp
@@ -143,6 +148,8 @@ mimetic_add_test(test_hmm unit
   SLOW_SUITES HmmSynthetic
 )
 target_link_libraries(test_hmm PRIVATE mimetic::learning)
+mimetic_no_unity(learning/test_hmm_generation.cpp learning/test_discrete_hmm.cpp
+  learning/test_online_recognizer.cpp)
 mimetic_add_test(test_realdata_mocap realdata
   learning/test_realdata_c3d.cpp
   learning/test_realdata_text_formats.cpp
@@ -192,6 +199,7 @@ mimetic_add_test(test_interaction unit
   WHOLE_SUITES MotionLayer ActiveInvolvement
 )
 target_link_libraries(test_interaction PRIVATE mimetic::learning)
+set_target_properties(test_interaction PROPERTIES UNITY_BUILD OFF)  # a helper clash in each file
 target_link_libraries(test_contact PRIVATE mimetic::learning)
 mimetic_add_test(test_realdata_hmm realdata
   learning/test_realdata_hmm.cpp

@@ -13,5 +13,6 @@ target_link_libraries(test_fw_session PRIVATE mimetic::firmware)
 mimetic_add_test(test_fw_loop unit test_daemon_loop.cpp ../support/lock_counter.cpp)
 # The interposer defines __cxa_guard_acquire, which a precompiled header with a function-local
 # static has already declared (with another integer type): it compiles from its own includes.
-set_source_files_properties(../support/lock_counter.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+set_source_files_properties(../support/lock_counter.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON
+  SKIP_UNITY_BUILD_INCLUSION ON)
 target_link_libraries(test_fw_loop PRIVATE mimetic::firmware ${CMAKE_DL_LIBS})

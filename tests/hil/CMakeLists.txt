@@ -11,6 +11,7 @@ if(MIMETIC_SANITIZE)
   # sources themselves rather than the ASan-instrumented mimetic::hal.
   file(GLOB MIMETIC_HIL_CAN_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/hal/src/can/*.cpp)
   add_executable(test_hil_socketcan test_hil_socketcan.cpp ${MIMETIC_HIL_CAN_SOURCES})
+  mimetic_no_unity(test_hil_socketcan.cpp)
   target_include_directories(test_hil_socketcan PRIVATE ${PROJECT_SOURCE_DIR}/hal/include)
   target_compile_options(test_hil_socketcan PRIVATE -fno-sanitize=address)
   target_link_options(test_hil_socketcan PRIVATE -fno-sanitize=address)

@@ -10,3 +10,4 @@ mimetic_add_test(test_plant unit
   test_hand_contact.cpp
 )
 target_link_libraries(test_plant PRIVATE mimetic::plant)
+mimetic_no_unity(test_plant.cpp)

@@ -8,3 +8,5 @@ target_sources(mimetic_firmware PRIVATE
   src/supervisor/marker_plausibility.cpp
 )
 target_link_libraries(mimetic_firmware PUBLIC Eigen3::Eigen)
+# lowBits() and positiveFinite() of its own, as monitors.cpp has (unity builds).
+mimetic_no_unity(src/supervisor/marker_plausibility.cpp)
