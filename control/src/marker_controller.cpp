@@ -266,7 +266,7 @@ ControlStatus MarkerController::update(const Eigen::Ref<const Eigen::Matrix3Xd>&
     const double delta = std::min(hands[side].delta, 1.0);
     Eigen::Vector3d pull = hands[side].target - hinge[side];
     const double length = pull.norm();
-    if (length > params_.maxSpringExtension) pull *= params_.maxSpringExtension / length;
+    if (length > params_.handSpringMaxExtension) pull *= params_.handSpringMaxExtension / length;
     frameJacobian(model_, kin_, model_.hands[side].link, handJ_);
     const Eigen::Vector3d torque = delta * handTorque[side];
     for (Eigen::Index c = 0; c < n; ++c) {

@@ -305,6 +305,40 @@ TEST(HandSpring, WristSpringTurnsTheHandAboutThePalm) {
   EXPECT_LT(wristGap[1], 0.5 * wristGap[0]);
 }
 
+// The hand spring's pull saturates at handSpringMaxExtension, as the markers' springs do at
+// maxSpringExtension: a stiff hand spring towards a palm out of reach pushed the hand along the
+// straight arm, where only the wrist can give, and in the 17-minute experiment swung the wrist
+// between its joint limits (contactMarkerControl bounds it at 1.5 cm). Partners 0.1 and 0.3 m
+// away in the same direction pull alike once both are beyond the bound, unlike without it.
+TEST(HandSpring, PullSaturatesAtTheMaximumExtension) {
+  const RobotModel& m = robot();
+  const Scene s = homeScene();
+  const Eigen::Vector3d towards = Eigen::Vector3d(0.6, -0.2, 0.5).normalized();
+  for (double maxExtension : {0.5, 0.015}) {
+    MarkerControllerParams p;
+    p.handSpringStiffness = 48000.0;
+    p.handSpringMaxExtension = maxExtension;
+    std::array<Eigen::VectorXd, 2> qdot;
+    for (std::size_t far = 0; far < 2; ++far) {
+      MarkerController c(m, p);
+      c.reset(m.home, s.base);
+      std::array<HandSpringCommand, 2> hands{};
+      hands[0] = {1.0, s.rightHand + (far == 0 ? 0.1 : 0.3) * towards, Eigen::Vector3d::Zero(),
+                  true};
+      c.update(s.targets, s.visible, kDt, hands);
+      qdot[far] = c.state().qdot;
+    }
+    const double change = (qdot[1] - qdot[0]).norm() / qdot[0].norm();
+    std::printf("pull bounded at %.3f m: the 0.3 m partner's first step differs by %.1f %%\n",
+                maxExtension, 100.0 * change);
+    if (maxExtension < 0.1) {
+      EXPECT_LT(change, 1e-9);
+    } else {
+      EXPECT_GT(change, 0.2);  // 31 %: the implicit step damps the difference
+    }
+  }
+}
+
 TEST(HandSpring, UpdateWithHandSpringsAllocatesNothing) {
   const RobotModel& m = robot();
   const Scene s = homeScene();

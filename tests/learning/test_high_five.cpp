@@ -88,6 +88,9 @@ TEST(HighFive, WristSpringBringsTheWristsTogetherWhenTheArmIsStretched) {
   t.partnerSpeed = 0.9;
   HighFiveSetup palmOnly;
   palmOnly.wristSpring = false;
+  // and the hand spring's pull unbounded: bounded at 1.5 cm without the wrist spring, the
+  // stretched arm stops 7 cm short of this partner (the wrist spring is what reaches it)
+  palmOnly.control.handSpringMaxExtension = 0.5;
   const HighFiveSession without(test::defaultRobot(), markerSet(), palmOnly);
   const HighFiveResult off = without.run(t);
   const HighFiveResult on = session().run(t);

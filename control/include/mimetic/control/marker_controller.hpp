@@ -46,6 +46,13 @@ struct MarkerControllerParams {
   /// [N/m] stiffness of the hand spring of sec. 5.2; 0 takes the sum of the stiffnesses of the
   /// hand's markers (the set H), so the hand is held as firmly as its markers held it.
   double handSpringStiffness = 0.0;
+  /// [m] the hand spring's pull stops growing beyond this extension, like the markers' springs
+  /// at maxSpringExtension. A stiff hand spring stretched towards a palm out of reach (arm
+  /// straight, a high ten above the robot's head) pushes the hand along the arm, where only
+  /// the wrist can give: the wrist swung between its joint limits at 8 Hz, the palm 6-9 cm
+  /// short and moving, and the partner's palm chased it. The contact experiment's value is in
+  /// contactMarkerControl (learning/contact/high_five.hpp).
+  double handSpringMaxExtension = 0.5;
   /// Beyond the paper: the hand spring also damps the hand's velocity relative to the partner's
   /// hand (ratio of critical, for the hand's effective mass in the simulated dynamics), so the
   /// hands meet at matched speed instead of colliding. 0 turns it off.

@@ -47,9 +47,16 @@ namespace mimetic {
 /// 3 x 17-minute interaction experiments (mimetic experiment interaction, seeds 1-3): answers
 /// whose world contact force exceeded 50 N, 17 at 3 rad/s; on seed 1 7 at 3, 1 at 1.0, 1 at
 /// 0.75 and 0 at 0.5 (palms touched 110, 110, 110, 108).
+///
+/// The hand spring's pull saturates at 1.5 cm (720 N at 48000 N/m; handSpringMaxExtension):
+/// unbounded, a palm out of the straight arm's reach swung the wrist between its limits. On the
+/// same 3 x 17-minute experiments, palms touched of the 368 cooperative answers / answers over
+/// 50 N: 350 / 5 unbounded, 353 / 0 at 1 cm, 362 / 0 at 1.25 cm, 367 / 0 at 1.5 cm, 366 / 1
+/// at 1.75 cm, 365 / 3 at 2 cm and 355 / 6 at 5 cm.
 inline MarkerControllerParams contactMarkerControl() {
   MarkerControllerParams p;
   p.handSpringStiffness = 48000.0;
+  p.handSpringMaxExtension = 0.015;
   p.wristSpringStiffness = 8000.0;
   p.maxBaseAngularVelocity = 0.5;
   return p;
