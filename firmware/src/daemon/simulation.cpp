@@ -412,9 +412,12 @@ void SimulatedPartner::run() {
       frameTime = clipTime * clip.rateHz;
       source = &clip;
       if (phase == Phase::Reach) {
-        // Like a person meeting a hand, it stops reaching where the robot's palm already is.
+        // Like a person meeting a hand, it stops reaching where the robot's palm already is;
+        // not in the first half of the way there, where a robot palm still out from the last
+        // interaction (a short-cut from a low five into a low ten) is not the one it reaches for.
         const double closest = closestToRobot(clip, frame);
-        if (frame >= holdFrame || closest < options_.meetDistance + 0.03) {
+        if (frame >= holdFrame ||
+            (2 * frame >= holdFrame && closest < options_.meetDistance + 0.03)) {
           phase = Phase::Hold;
           arms.beginHold();
           holdStart = now;
