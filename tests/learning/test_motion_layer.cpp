@@ -216,12 +216,13 @@ TEST(MotionLayer, MotionsOutsideTheLibraryAreUnknown) {
   const double rate = static_cast<double>(unknown) / static_cast<double>(frames);
   std::printf("sec. 6.2 motions: unknown in %.1f %% of frames, majority unknown in %d / %d clips\n",
               100.0 * rate, majority, clips);
-  // Measured 54.1 % of frames, a majority in 72 / 110 clips: most of the 11 motions are unknown
+  // Measured 51.5 % of frames, a majority in 70 / 110 clips (threshold margin 2.0; 54.1 % and
+  // 72 / 110 at 1.0, motion_layer.hpp): most of the 11 motions are unknown
   // in most of their frames, but Left/Right Hand Up&Down are a high five repeated (the periodic
   // models explain them) and the 3-beat conducting is close to the low-ten poses. (57.6 % and
   // 78 / 110 while EM stopped after 0-2 steps on a forward-pass underflow: the fully trained
   // models fit their own people more tightly, so their calibrated thresholds are lower.)
-  EXPECT_GE(rate, 0.53);
+  EXPECT_GE(rate, 0.50);
   EXPECT_GE(majority, 70);
 }
 

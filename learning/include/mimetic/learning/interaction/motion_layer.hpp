@@ -70,8 +70,14 @@ struct MotionLibraryOptions {
   // -0.3: its first frames start away from home); unknown motions' best score is below those
   // by 1-200 nats/element except Up&Down and conducting. Quantile 0.02 minus 1.0 gives 0.0 %
   // unknown frames on the 120 known clips (0.0 % with 20 % of the markers hidden).
+  // The margin is 2.0: in a short-cut the window still holds the last interaction's return,
+  // and a left high five straight after a right one scored -1.05 against its threshold of
+  // -0.53 through its whole hold, unknown and unanswered. Short-cut experiments (seeds 1-3,
+  // 17 minutes): 665 of 725 cooperative at 1.0, 671 of 726 at 1.5, 674 of 725 at 2.0; the
+  // sec. 6.2 motions outside the library were unknown in 54.1 % of frames (a majority in 72
+  // of 110 clips) at 1.0 and 51.5 % (70 of 110) at 2.0; known clips stay at 0.0 %.
   static constexpr double kDefaultQuantile = 0.02;
-  static constexpr double kDefaultMargin = 1.0;
+  static constexpr double kDefaultMargin = 2.0;
 };
 
 /// Per model, what calibration measured on its held-out performances [nats per element].
