@@ -1,7 +1,7 @@
 // The simulated partner's arms reaching for the robot's hands at the hold
 // (partner_arm_reach.hpp): towards the nearest reaching robot palm, no faster than reachSpeed and
 // no farther than maxReach, until touched; the arm's markers move by their share of the reach;
-// out of the hold the reach goes back at reachSpeed.
+// out of the hold the reach goes back at reachSpeed, or at once in a short-cut.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -88,6 +88,12 @@ TEST(PartnerArmReach, TheArmsMarkersMoveByTheirShareAndGoBackAtReachSpeed) {
   EXPECT_LT((arms.reach(0).normalized() - r.normalized()).norm(), 1e-12);
   for (int i = 0; i < 200; ++i) arms.withdraw(kDt);
   EXPECT_EQ(arms.reach(0), Eigen::Vector3d::Zero());
+  // A short-cut releases the reach at once (the blend into the next performance draws it back).
+  hold(arms, Eigen::Vector3d(0.0, 0.0, 1.2), {Eigen::Vector3d(0.30, 0.0, 1.2), std::nullopt}, 100);
+  ASSERT_GT(arms.reach(0).norm(), 0.1);
+  arms.release();
+  EXPECT_EQ(arms.reach(0), Eigen::Vector3d::Zero());
+  EXPECT_EQ(arms.offset(set.index("r_hand")), Eigen::Vector3d::Zero());
 }
 
 }  // namespace

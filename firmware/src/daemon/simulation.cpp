@@ -445,6 +445,9 @@ void SimulatedPartner::run() {
               blendFrom[static_cast<std::size_t>(k)] =
                   place * cleanClip.position(holdFrame, k) + reached(k);
             }
+            // The reach is in the held pose the blend starts from: drawn back with it, not at
+            // reachSpeed after it (0.15 m/s, slower than any return a person makes).
+            arms.release();
             actions_.back().endNs = now;
             actions_.back().heldForContact = met;
             planNext(now);

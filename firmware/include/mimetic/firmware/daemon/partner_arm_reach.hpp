@@ -42,6 +42,9 @@ class PartnerArmReach {
                     const std::array<std::optional<Eigen::Vector3d>, 2>& robotPalms, double dt);
   /// One period `dt` out of the hold: the arms back into the performance at reachSpeed.
   void withdraw(double dt) noexcept;
+  /// No reach at all from now on (a short-cut blends the reached pose into the next
+  /// performance instead).
+  void release() noexcept { reach_ = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}; }
 
   bool touched(int arm) const noexcept { return touched_[static_cast<std::size_t>(arm)]; }
   const Eigen::Vector3d& reach(int arm) const noexcept {
