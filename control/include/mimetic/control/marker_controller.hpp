@@ -9,11 +9,12 @@
 // J_h,k^T (delta_k F_h,k + (1 - delta_k) F_w,k, T_w,k), F_h,k = k_h (partner hand - hand),
 // with D from the double-diagonalization design (damping_design.hpp), which may come from
 // another thread, and tau_l the hardware-limit repulsion. Beyond the paper: each spring's pull
-// saturates at maxSpringExtension; during contact the wrist marker may also be pulled, with
-// weight delta, to where palm-to-palm contact puts it (the wrist spring, so the hands meet face
-// to face and not only at the palm point); and the hardware limits themselves are a hard stop (the
-// repulsion keeps joints out of the last delta; the stop only catches what it cannot). The
-// simulated q is what the joints (or the impedance controller, sec. 5.1) are commanded.
+// saturates (a marker's at maxSpringExtension, a hand spring's at handSpringMaxExtension); during
+// contact the wrist marker may also be pulled, with weight delta, to where palm-to-palm contact
+// puts it (the wrist spring, so the hands meet face to face and not only at the palm point); and
+// the hardware limits themselves are a hard stop (the repulsion keeps joints out of the last delta;
+// the stop only catches what it cannot). The simulated q is what the joints (or the impedance
+// controller, sec. 5.1) are commanded.
 //
 // Lifecycle: construct (configure: allocates, validates), reset (activate), update (real-time:
 // noexcept, allocation-free, returns a status).
