@@ -65,7 +65,7 @@ TEST(ReturnDetector, DrawingTheRaisedHandBackIsAReturnForAtLeastMinFrames) {
   const Eigen::Vector3d halfway = 0.5 * (kHanging + kHighFive);
   const int back = move(d, kHighFive, halfway, 20);
   EXPECT_GT(back, 0);
-  const int after = move(d, halfway, kHighFive, 60);
+  const int after = move(d, halfway, kHighFive, 60) + move(d, kHighFive, kHighFive, 60);
   EXPECT_GE(back + after, o.minFrames) << "long enough for the tracker's 3 Home frames at 10 Hz";
   EXPECT_LE(back + after, 20 + o.speedFrames + o.minFrames);  // the drop, its window, minFrames
   EXPECT_FALSE(d.returning());

@@ -27,10 +27,15 @@ struct ReturnOptions {
   /// partner reaches for a robot hand at the hold (0.15 m/s), slower than a return.
   double minSpeed = 0.25;
   int speedFrames = 10;  ///< frames (0.1 s at 100 Hz)
-  /// Frames a return lasts at least (0.4 s at 100 Hz): the interaction layer ends a segment
-  /// on 3 symbolic frames of Home (TrackerOptions::homeFramesToRest, 10 Hz), and a quick
-  /// return between two high fives takes 0.2-0.3 s.
-  int minFrames = 40;
+  /// Frames a return lasts at least (1.0 s at 100 Hz): the motion recognizer's window
+  /// (MotionLibraryOptions::kDefaultWindow, 100 frames). Shorter, the window still held the last
+  /// interaction's hold when the next motion's onset was judged: a fist rising straight after
+  /// a right high five read as another high five for 0.5 s, and was answered as one. The
+  /// interaction layer needs 3 symbolic frames of Home to end a segment (homeFramesToRest, 10
+  /// Hz); a quick return takes 0.2-0.3 s. Short-cut experiments, cooperative answers (seeds
+  /// 1-3 / held-out 4-6): 675 of 724 / 673 of 719 at 40 frames, 669 of 720 at 80, 672 of 708 /
+  /// 659 of 701 at 100, 663 of 700 at 120, 656 of 693 at 150; without short-cuts unchanged.
+  int minFrames = 100;
   double rateHz = 100.0;  ///< the feature rate
 };
 
