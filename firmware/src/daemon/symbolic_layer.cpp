@@ -7,6 +7,13 @@ namespace mimetic::firmware::daemon {
 
 namespace {
 
+// A return holds Home for as long as the recognizer's window reaches back (ReturnOptions::
+// minFrames, both at 100 Hz): the next motion's onset is judged on a window the last
+// interaction's hold has left.
+static_assert(interaction::ReturnOptions{}.minFrames ==
+                  interaction::MotionLibraryOptions::kDefaultWindow,
+              "ReturnOptions::minFrames is the motion recognizer's window");
+
 double threadCpuSeconds() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
