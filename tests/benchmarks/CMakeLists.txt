@@ -32,3 +32,7 @@ target_compile_definitions(bench_hal PRIVATE MIMETIC_SOURCE_DIR="${PROJECT_SOURC
 add_executable(bench_symbolic bench_symbolic.cpp)
 target_link_libraries(bench_symbolic PRIVATE mimetic::firmware benchmark::benchmark mimetic_warnings)
 target_compile_definitions(bench_symbolic PRIVATE MIMETIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The machine's floor under the loop's timings (issue 9): time taken from a spinning thread, the
+# price of a system call.
+add_executable(bench_machine bench_machine.cpp)
+target_link_libraries(bench_machine PRIVATE benchmark::benchmark mimetic_warnings)
