@@ -117,9 +117,6 @@ mimetic_add_test(test_control unit
   control/test_contact_motion.cpp
   control/test_standing_base.cpp
 )
-# File-local helpers of the same name (kDt, robot(), ...): these compile on their own.
-mimetic_no_unity(control/test_balancer.cpp control/test_external_torque.cpp
-  control/test_hand_spring.cpp control/test_impedance.cpp)
 mimetic_add_test(test_loader unit
   loader/test_yaml_node.cpp
   loader/test_urdf_errors.cpp

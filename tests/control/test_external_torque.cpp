@@ -15,14 +15,8 @@
 namespace mimetic {
 namespace {
 
-constexpr double kDt = 0.002;
-
-const RobotModel& robot() {
-  return test::defaultRobot();
-}
-
 Eigen::VectorXd randomUpperBody(std::mt19937& rng) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   Eigen::VectorXd q = m.home;
   std::uniform_real_distribution<double> u(0.2, 0.8);
   for (int c : m.upperBody) {
@@ -33,14 +27,14 @@ Eigen::VectorXd randomUpperBody(std::mt19937& rng) {
 }
 
 Pose sensorPose(const Eigen::VectorXd& q, Side side) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   KinematicsData kin(m);
   forwardKinematics(m, kin, Pose::identity(), q);
   return kin.linkPose[static_cast<std::size_t>(m.hands[static_cast<std::size_t>(side)].sensorLink)];
 }
 
 TEST(ExternalTorque, BiasAndHandGravityLeaveNothingAtAnyPosture) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   ExternalTorqueEstimator e(m, {});
   const WristWrench offset{Eigen::Vector3d(1.5, -2.0, 0.7), Eigen::Vector3d(0.05, 0.02, -0.1)};
   for (Side side : {Side::Right, Side::Left}) {
@@ -61,7 +55,7 @@ TEST(ExternalTorque, BiasAndHandGravityLeaveNothingAtAnyPosture) {
       w.torque += offset.torque;
       measured[static_cast<std::size_t>(side)] = w;
     }
-    EXPECT_EQ(e.update(measured, q, Pose::identity(), kDt, tau), ExternalTorqueStatus::Ok);
+    EXPECT_EQ(e.update(measured, q, Pose::identity(), test::kDt, tau), ExternalTorqueStatus::Ok);
     EXPECT_LT(tau.cwiseAbs().maxCoeff(), 1e-9) << "trial " << trial;
   }
   // The hand hangs: a real load the compensation removed.
@@ -70,7 +64,7 @@ TEST(ExternalTorque, BiasAndHandGravityLeaveNothingAtAnyPosture) {
 
 // A world force F pushing at the right sensor's origin does virtual work F . dp/dq_j per joint.
 TEST(ExternalTorque, ContactForceMapsThroughTheTransposedJacobian) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   ExternalTorqueEstimator e(m, {});
   std::mt19937 rng(7);
   const Eigen::VectorXd q = randomUpperBody(rng);
@@ -80,7 +74,7 @@ TEST(ExternalTorque, ContactForceMapsThroughTheTransposedJacobian) {
   const Pose s = sensorPose(q, Side::Right);
   measured[0].force += s.R.transpose() * F;
   Eigen::VectorXd tau(m.nq());
-  e.update(measured, q, Pose::identity(), kDt, tau);
+  e.update(measured, q, Pose::identity(), test::kDt, tau);
   const double h = 1e-6;
   for (int j : m.upperBody) {
     Eigen::VectorXd qp = q, qm = q;
@@ -96,7 +90,7 @@ TEST(ExternalTorque, ContactForceMapsThroughTheTransposedJacobian) {
 // The arm swings at 1.5 Hz: the sensor also feels -m a of the hand. Without compensation that
 // reads as an external torque; with it, only the finite-difference error is left.
 TEST(ExternalTorque, InertialCompensationRemovesTheHandsOwnAcceleration) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   const int shoulder = m.coordinateIndex("r_shoulder_p"), elbow = m.coordinateIndex("r_elbow_p");
   const Hand& hand = m.hands[0];
   auto posture = [&](double t) {
@@ -113,7 +107,7 @@ TEST(ExternalTorque, InertialCompensationRemovesTheHandsOwnAcceleration) {
     ExternalTorqueEstimator e(m, p);
     Eigen::VectorXd tau(m.nq());
     for (int k = 0; k < 700; ++k) {
-      const double t = k * kDt;
+      const double t = k * test::kDt;
       const Eigen::VectorXd q = posture(t);
       const double h = 1e-4;
       const Eigen::Vector3d accel = (cog(t + h) - 2 * cog(t) + cog(t - h)) / (h * h);
@@ -123,7 +117,7 @@ TEST(ExternalTorque, InertialCompensationRemovesTheHandsOwnAcceleration) {
       std::array<WristWrench, 2> measured{
           WristWrench{s.R.transpose() * load, hand.cogBeyondSensor.cross(s.R.transpose() * load)},
           e.gravityLoad(Side::Left, q, Pose::identity())};
-      e.update(measured, q, Pose::identity(), kDt, tau);
+      e.update(measured, q, Pose::identity(), test::kDt, tau);
       if (k > 10) peak[compensate] = std::max(peak[compensate], tau.cwiseAbs().maxCoeff());
     }
   }
@@ -136,7 +130,7 @@ TEST(ExternalTorque, InertialCompensationRemovesTheHandsOwnAcceleration) {
 }
 
 TEST(ExternalTorque, NonFiniteReadingIsRejectedAndTheLastValueDecays) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   ExternalTorqueParams p;
   p.rejectDecayTime = 0.05;
   ExternalTorqueEstimator e(m, p);
@@ -144,23 +138,23 @@ TEST(ExternalTorque, NonFiniteReadingIsRejectedAndTheLastValueDecays) {
                                       e.gravityLoad(Side::Left, m.home, Pose::identity())};
   measured[0].force.x() += 10.0;
   Eigen::VectorXd tau(m.nq());
-  ASSERT_EQ(e.update(measured, m.home, Pose::identity(), kDt, tau), ExternalTorqueStatus::Ok);
+  ASSERT_EQ(e.update(measured, m.home, Pose::identity(), test::kDt, tau), ExternalTorqueStatus::Ok);
   const double before = e.externalWrench(Side::Right).norm();
   ASSERT_NEAR(before, 10.0, 1e-9);
   measured[0].force.y() = std::nan("");
   for (int k = 0; k < 25; ++k) {
-    ASSERT_EQ(e.update(measured, m.home, Pose::identity(), kDt, tau),
+    ASSERT_EQ(e.update(measured, m.home, Pose::identity(), test::kDt, tau),
               ExternalTorqueStatus::RejectedRight);
   }
   EXPECT_NEAR(e.externalWrench(Side::Right).norm(), before * std::exp(-1.0), 1e-9);
   EXPECT_TRUE(tau.allFinite());
   measured[1].torque.z() = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(e.update(measured, m.home, Pose::identity(), kDt, tau),
+  EXPECT_EQ(e.update(measured, m.home, Pose::identity(), test::kDt, tau),
             ExternalTorqueStatus::RejectedBoth);
 }
 
 TEST(ExternalTorque, UpdateAllocatesNothing) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   ExternalTorqueParams p;
   p.compensateInertia = true;
   ExternalTorqueEstimator e(m, p);
@@ -168,7 +162,7 @@ TEST(ExternalTorque, UpdateAllocatesNothing) {
                                       e.gravityLoad(Side::Left, m.home, Pose::identity())};
   Eigen::VectorXd tau(m.nq());
   test::AllocGuard g;
-  for (int k = 0; k < 50; ++k) e.update(measured, m.home, Pose::identity(), kDt, tau);
+  for (int k = 0; k < 50; ++k) e.update(measured, m.home, Pose::identity(), test::kDt, tau);
   EXPECT_EQ(g.allocations(), 0u);
 }
 

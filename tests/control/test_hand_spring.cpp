@@ -15,12 +15,6 @@
 namespace mimetic {
 namespace {
 
-constexpr double kDt = 0.002;
-
-const RobotModel& robot() {
-  return test::defaultRobot();
-}
-
 struct Scene {
   Eigen::Matrix3Xd targets;
   std::vector<std::uint8_t> visible;
@@ -29,7 +23,7 @@ struct Scene {
 };
 
 Scene homeScene() {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   Scene s;
   KinematicsData kin(m);
   forwardKinematics(m, kin, s.base, m.home);
@@ -57,7 +51,7 @@ TEST(HandSpring, WeightFollowsTheExpectedDistance) {
 }
 
 TEST(HandSpring, HandMarkersAreTheWristAndHandMarkers) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   for (const Hand& h : m.hands) {
     ASSERT_EQ(h.handMarkers.size(), 3u);  // config: wrist a, wrist b, back of the hand
     EXPECT_EQ(h.handMarkers.front(), h.wristMarker);
@@ -67,7 +61,7 @@ TEST(HandSpring, HandMarkersAreTheWristAndHandMarkers) {
 // As delta -> 0 the law is eq. 3 again (wrist markers included, although they sit on the
 // forearm): switching the hand spring on cannot jerk the arm.
 TEST(HandSpring, VanishingDeltaIsTheMarkerControlOfEquationThree) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   Scene s = homeScene();
   s.targets.colwise() += Eigen::Vector3d(0.05, -0.03, 0.08);  // pull everything somewhere
   MarkerController plain(m, {}), reshaped(m, {});
@@ -76,15 +70,15 @@ TEST(HandSpring, VanishingDeltaIsTheMarkerControlOfEquationThree) {
   std::array<HandSpringCommand, 2> hands{};
   hands[0] = {1e-12, s.rightHand + Eigen::Vector3d(0.3, 0, 0), Eigen::Vector3d::Zero(), true};
   for (int k = 0; k < 300; ++k) {
-    plain.update(s.targets, s.visible, kDt);
-    reshaped.update(s.targets, s.visible, kDt, hands);
+    plain.update(s.targets, s.visible, test::kDt);
+    reshaped.update(s.targets, s.visible, test::kDt, hands);
   }
   EXPECT_LT((plain.state().q - reshaped.state().q).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_LT((plain.state().base.p - reshaped.state().base.p).norm(), 1e-9);
 }
 
 TEST(HandSpring, FullDeltaBringsTheHandToThePartnersHand) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   const Scene s = homeScene();
   const Eigen::Vector3d partner = s.rightHand + Eigen::Vector3d(0.10, -0.05, 0.08);
   for (double delta : {0.0, 1.0}) {
@@ -92,7 +86,7 @@ TEST(HandSpring, FullDeltaBringsTheHandToThePartnersHand) {
     c.reset(m.home, s.base);
     std::array<HandSpringCommand, 2> hands{};
     hands[0] = {delta, partner, Eigen::Vector3d::Zero(), true};
-    for (int k = 0; k < 1500; ++k) c.update(s.targets, s.visible, kDt, hands);
+    for (int k = 0; k < 1500; ++k) c.update(s.targets, s.visible, test::kDt, hands);
     const Eigen::Vector3d hinge = rightHinge(c);
     std::printf("delta %.0f: right hand %.1f mm from the partner's, %.1f mm from home\n", delta,
                 1e3 * (hinge - partner).norm(), 1e3 * (hinge - s.rightHand).norm());
@@ -108,7 +102,7 @@ TEST(HandSpring, FullDeltaBringsTheHandToThePartnersHand) {
 // change smoothly (no jump at activation) and never need the velocity limiter; an abrupt switch
 // jerks harder.
 TEST(HandSpring, GradualActivationHasNoJump) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   const Scene s = homeScene();
   const Eigen::Vector3d partner = s.rightHand + Eigen::Vector3d(0.06, 0.0, 0.05);
   auto worstRateChange = [&](bool gradual) {
@@ -117,12 +111,12 @@ TEST(HandSpring, GradualActivationHasNoJump) {
     double worst = 0.0;
     Eigen::VectorXd previous = c.state().qdot;
     for (int k = 0; k < 600; ++k) {
-      const double t = k * kDt;
+      const double t = k * test::kDt;
       const double distance =
           gradual ? 0.35 - 0.15 * std::clamp((t - 0.2) / 0.3, 0.0, 1.0) : (t < 0.2 ? 0.40 : 0.10);
       std::array<HandSpringCommand, 2> hands{};
       hands[0] = {handSpringWeight(distance), partner, Eigen::Vector3d::Zero(), true};
-      const ControlStatus st = c.update(s.targets, s.visible, kDt, hands);
+      const ControlStatus st = c.update(s.targets, s.visible, test::kDt, hands);
       if (gradual) {
         EXPECT_NE(st, ControlStatus::VelocityLimited) << "tick " << k;
       }
@@ -143,7 +137,7 @@ TEST(HandSpring, GradualActivationHasNoJump) {
 // flipping between their velocity bounds every tick, the hand held 1-3 cm short of the
 // partner's); the implicit hand spring and the linearly implicit repulsion settle.
 TEST(HandSpring, StiffHandSpringIntoTheJointLimitsSettles) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   const Scene s = homeScene();
   MarkerControllerParams p;
   p.handSpringStiffness = 200000.0;
@@ -156,7 +150,7 @@ TEST(HandSpring, StiffHandSpringIntoTheJointLimitsSettles) {
     double worstRate = 0.0;
     int limited = 0;
     for (int k = 0; k < 1500; ++k) {
-      const ControlStatus st = c.update(s.targets, s.visible, kDt, hands);
+      const ControlStatus st = c.update(s.targets, s.visible, test::kDt, hands);
       if (k < 1250) continue;  // the last 0.5 s: settled
       limited += st == ControlStatus::VelocityLimited ? 1 : 0;
       worstRate = std::max(worstRate, c.state().qdot.cwiseAbs().maxCoeff());
@@ -178,7 +172,7 @@ TEST(HandSpring, StiffHandSpringIntoTheJointLimitsSettles) {
 // guard the hand closes no faster than guardGain (d - stop) and stops at the stop distance,
 // without it the hand runs into the palm.
 TEST(HandSpring, ApproachGuardBoundsTheClosingSpeed) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   const Scene s = homeScene();
   const Eigen::Vector3d partner = s.rightHand + Eigen::Vector3d(0.12, -0.04, 0.08);
   const double stop = 0.03;
@@ -195,10 +189,11 @@ TEST(HandSpring, ApproachGuardBoundsTheClosingSpeed) {
       hands[0].partner = partner;
       hands[0].stopDistance = stop;
       const double d = (rightHinge(c) - partner).norm();
-      c.update(s.targets, s.visible, kDt, hands);
+      c.update(s.targets, s.visible, test::kDt, hands);
       const double now = (rightHinge(c) - partner).norm();
       if (k > 0 && d < p.guardRange) {
-        worstExcess = std::max(worstExcess, (previous - now) / kDt - p.guardGain * (d - stop));
+        worstExcess =
+            std::max(worstExcess, (previous - now) / test::kDt - p.guardGain * (d - stop));
       }
       previous = now;
       closest = std::min(closest, now);
@@ -223,7 +218,7 @@ TEST(HandSpring, ApproachGuardBoundsTheClosingSpeed) {
 // partner's hand sweeping at 1 m/s through where the robot's hand is makes the robot's hand
 // give way, so the two stay about the stop distance apart.
 TEST(HandSpring, ApproachGuardBacksAwayFromAPartnerMovingIn) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   const Scene s = homeScene();
   const Eigen::Vector3d velocity(-1.0, 0.0, 0.0);
   const double stop = 0.05;
@@ -233,15 +228,15 @@ TEST(HandSpring, ApproachGuardBacksAwayFromAPartnerMovingIn) {
     double closest = 1e9;
     for (int k = 0; k < 200; ++k) {  // 0.4 s: from 0.15 m in front to 0.25 m through
       const Eigen::Vector3d partner =
-          s.rightHand + Eigen::Vector3d(0.15, 0, 0) + k * kDt * velocity;
+          s.rightHand + Eigen::Vector3d(0.15, 0, 0) + k * test::kDt * velocity;
       std::array<HandSpringCommand, 2> hands{};
       hands[0].valid = true;
       hands[0].guard = guard;
       hands[0].partner = partner;
       hands[0].partnerVelocity = velocity;
       hands[0].stopDistance = stop;
-      c.update(s.targets, s.visible, kDt, hands);
-      closest = std::min(closest, (rightHinge(c) - partner - kDt * velocity).norm());
+      c.update(s.targets, s.visible, test::kDt, hands);
+      closest = std::min(closest, (rightHinge(c) - partner - test::kDt * velocity).norm());
     }
     std::printf("partner's hand sweeping in at 1 m/s, guard %s: closest %.1f mm (stop %.0f mm)\n",
                 guard ? "on" : "off", 1e3 * closest, 1e3 * stop);
@@ -259,7 +254,7 @@ TEST(HandSpring, ApproachGuardBacksAwayFromAPartnerMovingIn) {
 // stays where they put it; with it the wrist gets there while the palm stays, and it settles
 // (an explicit stiff spring would ring at the Nyquist rate).
 TEST(HandSpring, WristSpringTurnsTheHandAboutThePalm) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   const Scene s = homeScene();
   KinematicsData kin(m);
   forwardKinematics(m, kin, s.base, m.home);
@@ -283,7 +278,7 @@ TEST(HandSpring, WristSpringTurnsTheHandAboutThePalm) {
     int limited = 0;
     double worstRate = 0.0;
     for (int k = 0; k < 1500; ++k) {
-      const ControlStatus st = c.update(s.targets, s.visible, kDt, hands);
+      const ControlStatus st = c.update(s.targets, s.visible, test::kDt, hands);
       if (k < 1250) continue;  // the last 0.5 s: settled
       limited += st == ControlStatus::VelocityLimited ? 1 : 0;
       worstRate = std::max(worstRate, c.state().qdot.cwiseAbs().maxCoeff());
@@ -311,7 +306,7 @@ TEST(HandSpring, WristSpringTurnsTheHandAboutThePalm) {
 // between its joint limits (contactMarkerControl bounds it at 1.5 cm). Partners 0.1 and 0.3 m
 // away in the same direction pull alike once both are beyond the bound, unlike without it.
 TEST(HandSpring, PullSaturatesAtTheMaximumExtension) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   const Scene s = homeScene();
   const Eigen::Vector3d towards = Eigen::Vector3d(0.6, -0.2, 0.5).normalized();
   for (double maxExtension : {0.5, 0.015}) {
@@ -325,7 +320,7 @@ TEST(HandSpring, PullSaturatesAtTheMaximumExtension) {
       std::array<HandSpringCommand, 2> hands{};
       hands[0] = {1.0, s.rightHand + (far == 0 ? 0.1 : 0.3) * towards, Eigen::Vector3d::Zero(),
                   true};
-      c.update(s.targets, s.visible, kDt, hands);
+      c.update(s.targets, s.visible, test::kDt, hands);
       qdot[far] = c.state().qdot;
     }
     const double change = (qdot[1] - qdot[0]).norm() / qdot[0].norm();
@@ -340,7 +335,7 @@ TEST(HandSpring, PullSaturatesAtTheMaximumExtension) {
 }
 
 TEST(HandSpring, UpdateWithHandSpringsAllocatesNothing) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   const Scene s = homeScene();
   MarkerControllerParams p;
   p.wristSpringStiffness = 8000.0;  // and the wrist spring
@@ -357,9 +352,9 @@ TEST(HandSpring, UpdateWithHandSpringsAllocatesNothing) {
     h.wristValid = true;
     h.wristTarget = h.target + Eigen::Vector3d(0.02, 0.0, -0.1);
   }
-  c.update(s.targets, s.visible, kDt, hands);
+  c.update(s.targets, s.visible, test::kDt, hands);
   test::AllocGuard g;
-  for (int k = 0; k < 50; ++k) c.update(s.targets, s.visible, kDt, hands);
+  for (int k = 0; k < 50; ++k) c.update(s.targets, s.visible, test::kDt, hands);
   EXPECT_EQ(g.allocations(), 0u);
 }
 

@@ -14,8 +14,6 @@
 namespace mimetic {
 namespace {
 
-constexpr double kDt = 0.002;
-
 /// The default robot with the paper's elbow gains on r_elbow_p (`tauMax` huge: a linear spring).
 RobotModel elbowRobot(double tauMax, ImpedanceDamping damping = ImpedanceDamping::Local) {
   RobotModel m = test::defaultRobot();
@@ -38,9 +36,9 @@ Trace simulate(const RobotModel& m, Torque torque, double seconds) {
   JointImpedanceController c(m, {elbow});
   Eigen::VectorXd q = m.home, qdot = Eigen::VectorXd::Zero(m.nq()), tau = qdot, qc = q, qcd = q;
   Trace r;
-  for (int k = 0; k * kDt < seconds; ++k) {
-    tau[elbow] = torque(k * kDt);
-    c.update(q, qdot, tau, kDt, qc, qcd);
+  for (int k = 0; k * test::kDt < seconds; ++k) {
+    tau[elbow] = torque(k * test::kDt);
+    c.update(q, qdot, tau, test::kDt, qc, qcd);
     r.tauExt.push_back(tau[elbow]);
     r.deviation.push_back(qc[elbow] - q[elbow]);  // the joint yields along tau_ext
     r.stiffnessTorque.push_back(c.stiffnessTorque()(0));
@@ -77,7 +75,7 @@ TEST(JointImpedance, StiffnessTorqueStaysBelowTauMaxWhileALinearSpringGrows) {
   EXPECT_LE(maxBounded, 10.0);
   EXPECT_GT(maxLinear, 25.0);  // it followed the 30 Nm ramp
   // Small deviations: at 2 Nm (t = 2 s) both springs hold the same deflection within 5 %.
-  const std::size_t k2 = static_cast<std::size_t>(2.0 / kDt);
+  const std::size_t k2 = static_cast<std::size_t>(2.0 / test::kDt);
   EXPECT_NEAR(bounded.deviation[k2], linear.deviation[k2], 0.05 * std::abs(linear.deviation[k2]));
   EXPECT_NEAR(linear.deviation[k2], 0.02, 0.002);  // tau / s0, lagging the ramp slightly
   std::printf(
@@ -105,9 +103,9 @@ TEST(JointImpedance, LocalDampingVanishesForLargeDeviationsSecantDoesNot) {
     JointImpedanceController c(m, {elbow});
     Eigen::VectorXd q = m.home, z = Eigen::VectorXd::Zero(m.nq()), tau = z, qc = q, qcd = q;
     tau[elbow] = 9.99;  // close to tau_max: a large deflection
-    for (int k = 0; k < 5000; ++k) c.update(q, z, tau, kDt, qc, qcd);
+    for (int k = 0; k < 5000; ++k) c.update(q, z, tau, test::kDt, qc, qcd);
     const double dq = c.deviation()(0);  // the damping of the next tick is designed at it
-    c.update(q, z, tau, kDt, qc, qcd);
+    c.update(q, z, tau, test::kDt, qc, qcd);
     EXPECT_GT(dq, 0.3);
     const BoundedSpring b = boundedSpring(100.0, 10.0, dq);
     const double s = kind == ImpedanceDamping::Local ? b.local : b.secant;
@@ -147,9 +145,9 @@ TEST(JointImpedance, WithoutExternalTorqueTheCommandIsTheEquilibrium) {
   for (int k = 0; k < 500; ++k) {
     for (int j : m.upperBody) {
       qdot[j] = 0.5 * std::cos(0.01 * k + j);
-      q[j] += kDt * qdot[j];
+      q[j] += test::kDt * qdot[j];
     }
-    ASSERT_EQ(c.update(q, qdot, tau, kDt, qc, qcd), ImpedanceStatus::Ok);
+    ASSERT_EQ(c.update(q, qdot, tau, test::kDt, qc, qcd), ImpedanceStatus::Ok);
     ASSERT_EQ(qc, q);
     ASSERT_EQ(qcd, qdot);
   }
@@ -166,7 +164,7 @@ TEST(JointImpedance, BoundsDeviationAndCommandedRateAndRejectsBadTorque) {
   bool deviationLimited = false, velocityLimited = false;
   const double vmax = 0.1 * m.coordinates[static_cast<std::size_t>(elbow)].velocity;
   for (int k = 0; k < 2000; ++k) {
-    const ImpedanceStatus s = c.update(q, z, tau, kDt, qc, qcd);
+    const ImpedanceStatus s = c.update(q, z, tau, test::kDt, qc, qcd);
     deviationLimited |= s == ImpedanceStatus::DeviationLimited;
     velocityLimited |= s == ImpedanceStatus::VelocityLimited;
     ASSERT_LE(std::abs(q[elbow] - qc[elbow]), 0.2 + 1e-12);
@@ -176,9 +174,9 @@ TEST(JointImpedance, BoundsDeviationAndCommandedRateAndRejectsBadTorque) {
   EXPECT_TRUE(velocityLimited);
   const Eigen::VectorXd before = qc;
   tau[elbow] = std::nan("");
-  EXPECT_EQ(c.update(q, z, tau, kDt, qc, qcd), ImpedanceStatus::BadTorque);
+  EXPECT_EQ(c.update(q, z, tau, test::kDt, qc, qcd), ImpedanceStatus::BadTorque);
   EXPECT_TRUE(qc.allFinite());
-  EXPECT_LE(std::abs(qc[elbow] - before[elbow]), vmax * kDt + 1e-12);
+  EXPECT_LE(std::abs(qc[elbow] - before[elbow]), vmax * test::kDt + 1e-12);
 }
 
 TEST(JointImpedance, UpdateAllocatesNothing) {
@@ -187,7 +185,7 @@ TEST(JointImpedance, UpdateAllocatesNothing) {
   Eigen::VectorXd q = m.home, qdot = Eigen::VectorXd::Zero(m.nq()), tau = qdot, qc = q, qcd = q;
   for (int j : m.upperBody) tau[j] = 2.0;
   test::AllocGuard g;
-  for (int k = 0; k < 100; ++k) c.update(q, qdot, tau, kDt, qc, qcd);
+  for (int k = 0; k < 100; ++k) c.update(q, qdot, tau, test::kDt, qc, qcd);
   c.reset();
   EXPECT_EQ(g.allocations(), 0u);
 }

@@ -15,12 +15,6 @@
 namespace mimetic {
 namespace {
 
-constexpr double kDt = 0.002;
-
-const RobotModel& robot() {
-  return test::defaultRobot();
-}
-
 // A posture well inside the limits (margin 3 delta), upper body only; legs at zero.
 Eigen::VectorXd reachablePosture(const RobotModel& m, std::mt19937& rng) {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(m.nq());
@@ -55,7 +49,7 @@ void redesign(MarkerController& c, const std::vector<std::uint8_t>& visible) {
 }
 
 TEST(MarkerController, ConvergesOnExactCorrespondenceWithinTwoSeconds) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   std::mt19937 rng(61);
   for (int trial = 0; trial < 5; ++trial) {
     MarkerController c(m, {});
@@ -67,7 +61,7 @@ TEST(MarkerController, ConvergesOnExactCorrespondenceWithinTwoSeconds) {
     const std::vector<std::uint8_t> visible(m.markers.size(), 1);
     for (int tick = 0; tick < 1000; ++tick) {  // 2 s
       if (tick % 25 == 0) redesign(c, visible);
-      c.update(targets, visible, kDt);
+      c.update(targets, visible, test::kDt);
     }
     const Eigen::Matrix3Xd reached = markersAt(m, c.state().q, c.state().base);
     const double rms = std::sqrt((reached - targets).colwise().squaredNorm().mean());
@@ -146,16 +140,16 @@ double releaseAlongMode(const RobotModel& m, int k, bool withDamping, double* om
   const Eigen::VectorXd Mv = c.inertia().asDiagonal() * modes.V.col(k);
   const double y0 = Mv.dot(displacement(c, qStar, baseStar));
   double minRatio = 1.0;
-  const int ticks = static_cast<int>(6.0 * M_PI / std::max(modes.omega[k], 1.0) / kDt) + 10;
+  const int ticks = static_cast<int>(6.0 * M_PI / std::max(modes.omega[k], 1.0) / test::kDt) + 10;
   for (int t = 0; t < ticks; ++t) {
-    c.update(targets, visible, kDt);
+    c.update(targets, visible, test::kDt);
     minRatio = std::min(minRatio, Mv.dot(displacement(c, qStar, baseStar)) / y0);
   }
   return minRatio;
 }
 
 TEST(MarkerController, EveryModeIsDampedWithZetaPointSeven) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   const double expected = -std::exp(-0.7 * M_PI / std::sqrt(1 - 0.49));  // -0.046
   MarkerController probe(m, {});
   const int n = probe.dofs();
@@ -163,7 +157,7 @@ TEST(MarkerController, EveryModeIsDampedWithZetaPointSeven) {
   for (int k : {0, 1, n / 4, n / 2, 3 * n / 4}) {
     double omega = 0.0;
     const double undershoot = releaseAlongMode(m, k, true, &omega);
-    if (omega * kDt > 0.3) continue;  // the 2 ms discretization shifts faster modes
+    if (omega * test::kDt > 0.3) continue;  // the 2 ms discretization shifts faster modes
     // Modes below the damping floor are deliberately damped more (damping_design.hpp).
     if (omega < 1.5 * MarkerControllerParams{}.floorOmega) continue;
     EXPECT_NEAR(undershoot, expected, 0.03) << "mode " << k << " omega " << omega;
@@ -176,12 +170,12 @@ TEST(MarkerController, EveryModeIsDampedWithZetaPointSeven) {
 
 TEST(MarkerController, WithoutDampingItRings) {
   double omega = 0.0;
-  const double undershoot = releaseAlongMode(robot(), 0, false, &omega);
+  const double undershoot = releaseAlongMode(test::defaultRobot(), 0, false, &omega);
   EXPECT_LT(undershoot, -0.8) << "an undamped mode swings back almost fully";
 }
 
 TEST(MarkerController, KeepsJointLimitsOnUnreachableTargets) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   MarkerController c(m, {});
   std::mt19937 rng(81);
   std::uniform_real_distribution<double> u(-3.0, 3.0);
@@ -193,7 +187,7 @@ TEST(MarkerController, KeepsJointLimitsOnUnreachableTargets) {
       targets.col(k) = Eigen::Vector3d(u(rng), u(rng), u(rng));
     for (int tick = 0; tick < 500; ++tick) {
       if (tick % 25 == 0) redesign(c, visible);
-      c.update(targets, visible, kDt);
+      c.update(targets, visible, test::kDt);
       for (int j : m.upperBody) {
         const Coordinate& co = m.coordinates[static_cast<std::size_t>(j)];
         worstPenetration =
@@ -244,7 +238,7 @@ TEST(JointLimitRepulsion, LocalStiffnessAndDampingAreItsDerivatives) {
 }
 
 TEST(MarkerController, HoldsPostureDampedWhenNoMarkerIsVisible) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   MarkerController c(m, {});
   std::mt19937 rng(91);
   const Eigen::VectorXd q0 = reachablePosture(m, rng);
@@ -253,31 +247,32 @@ TEST(MarkerController, HoldsPostureDampedWhenNoMarkerIsVisible) {
   Eigen::Matrix3Xd moved = targets;
   moved.row(2).array() += 0.1;
   c.reset(q0, Pose::identity());
-  for (int tick = 0; tick < 100; ++tick) c.update(moved, all, kDt);  // get moving
+  for (int tick = 0; tick < 100; ++tick) c.update(moved, all, test::kDt);  // get moving
   const double moving = c.state().qdot.norm();
   ASSERT_GT(moving, 0.05);
   redesign(c, none);
   ControlStatus status = ControlStatus::Ok;
-  for (int tick = 0; tick < 1500; ++tick) status = c.update(targets, none, kDt);
+  for (int tick = 0; tick < 1500; ++tick) status = c.update(targets, none, test::kDt);
   EXPECT_EQ(status, ControlStatus::NoMarkers);
   EXPECT_LT(c.state().qdot.norm(), 0.01 * moving) << "velocities decay";
   const Eigen::VectorXd held = c.state().q;
-  for (int tick = 0; tick < 500; ++tick) c.update(targets, none, kDt);
+  for (int tick = 0; tick < 500; ++tick) c.update(targets, none, test::kDt);
   EXPECT_LT((c.state().q - held).norm(), 1e-3) << "and the posture stays";
 }
 
 TEST(MarkerController, MarkersReturningAfterAGapDoNotExceedVelocityLimits) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   MarkerController c(m, {});
   std::mt19937 rng(101);
   const std::vector<std::uint8_t> all(m.markers.size(), 1), none(m.markers.size(), 0);
   c.reset(reachablePosture(m, rng), Pose::identity());
   Eigen::Matrix3Xd far = markersAt(m, reachablePosture(m, rng), Pose::identity());
-  for (int tick = 0; tick < 500; ++tick) c.update(far, none, kDt);  // 1 s gap; the person moved
+  for (int tick = 0; tick < 500; ++tick)
+    c.update(far, none, test::kDt);  // 1 s gap; the person moved
   double worstRatio = 0.0;
   for (int tick = 0; tick < 1000; ++tick) {
     if (tick % 25 == 0) redesign(c, all);
-    c.update(far, all, kDt);
+    c.update(far, all, test::kDt);
     for (int j : m.upperBody) {
       worstRatio = std::max(worstRatio, std::abs(c.state().qdot[j]) /
                                             m.coordinates[static_cast<std::size_t>(j)].velocity);
@@ -290,7 +285,7 @@ TEST(MarkerController, MarkersReturningAfterAGapDoNotExceedVelocityLimits) {
 // All markers lifted 0.2 m: the floating base follows them up, unless kept near a real base;
 // on the bound it stops rising, and a motion back towards the real base is left alone.
 TEST(MarkerController, KeepBaseNearHoldsTheBaseOnItsBound) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   MarkerController c(m, {});
   std::mt19937 rng(7);
   const Eigen::VectorXd q0 = reachablePosture(m, rng);
@@ -301,7 +296,7 @@ TEST(MarkerController, KeepBaseNearHoldsTheBaseOnItsBound) {
   const Eigen::Vector3d reach(0.3, 0.3, 0.03);
   double highest = 0.0;
   for (int tick = 0; tick < 1000; ++tick) {
-    c.update(lifted, all, kDt);
+    c.update(lifted, all, test::kDt);
     c.keepBaseNear(Eigen::Vector3d::Zero(), reach);
     highest = std::max(highest, c.state().base.p.z());
     const Eigen::Vector3d v = c.state().base.R * c.state().xi.head<3>();
@@ -313,14 +308,14 @@ TEST(MarkerController, KeepBaseNearHoldsTheBaseOnItsBound) {
   // Back down: the motion towards the real base is kept.
   const Eigen::Matrix3Xd home = markersAt(m, q0, Pose::identity());
   for (int tick = 0; tick < 1000; ++tick) {
-    c.update(home, all, kDt);
+    c.update(home, all, test::kDt);
     c.keepBaseNear(Eigen::Vector3d::Zero(), reach);
   }
   EXPECT_LT(std::abs(c.state().base.p.z()), 0.01);
 }
 
 TEST(MarkerController, UpdateAllocatesNothing) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   MarkerController c(m, {});
   std::mt19937 rng(111);
   const Eigen::Matrix3Xd targets = markersAt(m, reachablePosture(m, rng), Pose::identity());
@@ -332,7 +327,7 @@ TEST(MarkerController, UpdateAllocatesNothing) {
   DampingMatrix d;
   test::AllocGuard guard;
   for (int tick = 0; tick < 200; ++tick) {
-    c.update(targets, visible, kDt);
+    c.update(targets, visible, test::kDt);
     if (tick % 25 == 0) {
       forwardKinematics(m, kin, c.state().base, c.state().q);
       computeMarkerJacobians(m, kin);
@@ -345,12 +340,12 @@ TEST(MarkerController, UpdateAllocatesNothing) {
 }
 
 TEST(MarkerController, NonFiniteTargetsAreIgnoredWithAStatus) {
-  const RobotModel& m = robot();
+  const RobotModel& m = test::defaultRobot();
   MarkerController c(m, {});
   Eigen::Matrix3Xd targets = markersAt(m, c.state().q, c.state().base);
   targets(1, 5) = std::nan("");
   const std::vector<std::uint8_t> all(m.markers.size(), 1);
-  EXPECT_EQ(c.update(targets, all, kDt), ControlStatus::BadTarget);
+  EXPECT_EQ(c.update(targets, all, test::kDt), ControlStatus::BadTarget);
   EXPECT_TRUE(c.state().q.allFinite());
 }
 

@@ -10,6 +10,9 @@
 
 namespace mimetic::test {
 
+/// The control period the controllers are tested at: the firmware loop's 2 ms [s].
+inline constexpr double kDt = 0.002;
+
 /// Path of the mini robot's YAML (written once per process).
 std::string miniRobotYaml();
 
