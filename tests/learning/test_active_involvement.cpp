@@ -31,11 +31,68 @@ const ActiveInvolvementData& involvement() {
   return data;
 }
 
+InteractionLibrary interactionsOf(const ActiveInvolvementData& d) {
+  return InteractionLibrary::train(d.names, d.episodes,
+                                   static_cast<int>(mocap::interactionMotions().size()),
+                                   motionLabel(Motion::HomePositioning));
+}
+
+// The motions a partner starts an interaction with (the robot answers them).
+const std::vector<Motion>& starts() {
+  return chainedFromMotions();
+}
+
+// The robot's answer to the partner's motion that begins at 100 Hz frame `from` of `labels`: the
+// last decision taken from there on (an early one on the motion's onset, which every motion
+// shares with leaving home, is revised once the label settles), -1 if none. The firmware's
+// tracker excludes the requests: the partner starts every interaction.
+int answerFrom(const InteractionLibrary& lib, const std::vector<int>& labels, int from,
+               bool excludeRequests = true) {
+  TrackerOptions o;
+  if (excludeRequests) o.excludedRobotActions = requestLabelMask();
+  InteractionTracker tracker(lib, o);
+  int answered = -1, last = motionLabel(Motion::HomePositioning);
+  for (std::size_t f = 0; f < labels.size(); f += 10) {
+    const int l = labels[f] == -1 ? last : labels[f];  // Pending: as before
+    last = l;
+    const StrategyDecision& s = tracker.update(l);
+    if (static_cast<int>(f) >= from && s.changed && s.kind == StrategyDecision::Kind::Act) {
+      answered = s.robotLabel;
+    }
+  }
+  return answered;
+}
+
+// Fresh people start each interaction straight from the hands they held out in each other one:
+// how many of the 7 x 6 x 2 the robot answers cooperatively.
+int chainedAnswersRight(const InteractionLibrary& lib) {
+  int right = 0;
+  for (const Motion next : starts()) {
+    for (const Motion held : starts()) {
+      if (held == next) continue;
+      for (unsigned person = 0; person < 2; ++person) {
+        const FacingPair pair =
+            chainedPair(facingPair(Motion::HomePositioning, 900 + person, next, 700 + person,
+                                   Correspondence::None, test::defaultMarkerSet()),
+                        held, 700 + person, test::defaultMarkerSet());
+        const std::vector<int> labels =
+            recognizePartner(pair, motionLibrary(), test::defaultMarkerSet());
+        right += answerFrom(lib, labels, pair.partnerStart) == motionLabel(cooperativeAnswer(next));
+      }
+    }
+  }
+  return right;
+}
+
 TEST(ActiveInvolvement, EpisodesForEveryInteractionWithTheMeasuredCorrespondence) {
   const ActiveInvolvementData& d = involvement();
   ASSERT_EQ(d.names.size(), 8U);
+  // Two from home per pair and, but for Home Positioning, seven chained from held hands.
+  const ActiveInvolvementOptions defaults;
   for (std::size_t i = 0; i < d.names.size(); ++i) {
-    EXPECT_EQ(d.episodes[i].size(), paperInteractions()[i].pairs.size() * 2) << d.names[i];
+    const std::size_t chained = i == 0 ? 0U : static_cast<std::size_t>(defaults.chainedRepetitions);
+    EXPECT_EQ(d.episodes[i].size(), paperInteractions()[i].pairs.size() * (2 + chained))
+        << d.names[i];
   }
   std::printf("partner's reactions recognized online: %d of %d symbolic frames right (%.1f %%)\n",
               d.partnerFramesRight, d.partnerFrames,
@@ -53,17 +110,9 @@ TEST(ActiveInvolvement, EpisodesForEveryInteractionWithTheMeasuredCorrespondence
 }
 
 TEST(ActiveInvolvement, FreshPeopleStartInteractionsAndTheRobotAnswers) {
-  const ActiveInvolvementData& d = involvement();
-  const InteractionLibrary lib = InteractionLibrary::train(
-      d.names, d.episodes, static_cast<int>(mocap::interactionMotions().size()),
-      motionLabel(Motion::HomePositioning));
-  const std::vector<Motion> starts{
-      Motion::HighTen,           Motion::RightHandHighFive,       Motion::LeftHandHighFive,
-      Motion::LowTenRequest,     Motion::RightHandLowFiveRequest, Motion::LeftHandLowFiveRequest,
-      Motion::FistHittingRequest};
-  int right = 0, total = 0;
-  for (Motion m : starts) {
-    int rightHere = 0;
+  const InteractionLibrary lib = interactionsOf(involvement());
+  int right = 0, rightAnyAction = 0, total = 0;
+  for (Motion m : starts()) {
     std::printf("  %-28s answered:", mocap::motionName(m));
     for (unsigned person = 0; person < 3; ++person) {
       // A person who has not been seen starts the interaction; the robot is at rest.
@@ -71,28 +120,71 @@ TEST(ActiveInvolvement, FreshPeopleStartInteractionsAndTheRobotAnswers) {
                                          Correspondence::None, test::defaultMarkerSet());
       const std::vector<int> labels =
           recognizePartner(pair, motionLibrary(), test::defaultMarkerSet());
-      InteractionTracker tracker(lib);
-      int answered = -1, last = motionLabel(Motion::HomePositioning);
-      for (std::size_t f = 0; f < labels.size(); f += 10) {
-        const int l = labels[f] == -1 ? last : labels[f];  // Pending: as before
-        last = l;
-        const StrategyDecision& s = tracker.update(l);
-        // The robot follows the latest decision: an early one on the motion's onset (which
-        // every motion shares with leaving home) is revised once the label settles.
-        if (s.changed && s.kind == StrategyDecision::Kind::Act) answered = s.robotLabel;
-      }
+      const int answered = answerFrom(lib, labels, 0);
+      const int anyAction = answerFrom(lib, labels, 0, false);
       ++total;
       right += answered == motionLabel(cooperativeAnswer(m));
-      rightHere += answered == motionLabel(cooperativeAnswer(m));
-      std::printf(" %d", answered);
+      rightAnyAction += anyAction == motionLabel(cooperativeAnswer(m));
+      std::printf(" %d (%d)", answered, anyAction);
     }
-    std::printf("  (want %d; %d of 3)\n", motionLabel(cooperativeAnswer(m)), rightHere);
+    std::printf("  (want %d)\n", motionLabel(cooperativeAnswer(m)));
   }
-  std::printf("fresh people starting an interaction, robot's answer right: %d of %d\n", right,
-              total);
-  // Measured 18 of 21: all but fist hitting, whose request the motion layer reads as the fist
-  // or low-five answer (test_motion_layer's confusion table), so the answer decoded is wrong.
-  EXPECT_GE(right, 17);
+  std::printf(
+      "fresh people starting an interaction, robot's answer right: %d of %d (%d with the "
+      "requests allowed)\n",
+      right, total, rightAnyAction);
+  // Measured 21 of 21 (the firmware's tracker, requests excluded). With the requests allowed
+  // 16: a Fist Hitting Request reads as the fist or low-five answer (test_motion_layer's
+  // confusion table) and decodes to the robot requesting, and two high tens to the robot
+  // requesting a low ten (a Low Ten Answer started from held hands reads as a high ten in
+  // the chained episodes). 18 before the chained episodes.
+  EXPECT_GE(right, 20);
+  EXPECT_GE(rightAnyAction, 15);
+}
+
+// A chained partner holds its hands still (held), then blends into the next motion: before
+// partnerStart the held motion's reach peak, from there the unchained pair's frames.
+TEST(ActiveInvolvement, AChainedPairHoldsTheHeldHandsThenBlendsIntoTheMotion) {
+  const mocap::MarkerSet& set = test::defaultMarkerSet();
+  const FacingPair alone = facingPair(Motion::HomePositioning, 900, Motion::FistHittingRequest, 700,
+                                      Correspondence::None, set);
+  ActiveInvolvementOptions o;
+  const FacingPair chained = chainedPair(alone, Motion::RightHandHighFive, 700, set, o);
+  const int shift = chained.partnerStart - alone.partnerStart;
+  EXPECT_GE(shift, 0);
+  EXPECT_EQ(chained.partner.frameCount(), alone.partner.frameCount() + shift);
+  EXPECT_EQ(chained.selfStart - alone.selfStart, shift);
+  const int hand = set.index("r_hand");
+  // Held still in the last 0.2 s before the motion, raised well above the rest pose.
+  const Eigen::Vector3d held = chained.partner.position(chained.partnerStart - 1, hand);
+  EXPECT_LT((chained.partner.position(chained.partnerStart - 20, hand) - held).norm(), 1e-9);
+  EXPECT_GT(held.z() - alone.partner.position(alone.partnerStart, hand).z(), 0.3);
+  // After the blend the frames are the unchained pair's.
+  const int after = chained.partnerStart + static_cast<int>(o.blendSeconds * 100.0) + 1;
+  EXPECT_LT(
+      (chained.partner.position(after, hand) - alone.partner.position(after - shift, hand)).norm(),
+      1e-9);
+}
+
+// Sec. 6.4's short-cuts, taught: the motion layer reads a motion started from held hands
+// differently (a Fist Hitting Request after a high ten reads as itself, from home as the fist or
+// low-five answer). Learned from home alone the interaction primitives miss those readings; the
+// chained episodes teach them.
+TEST(ActiveInvolvement, ChainedEpisodesTeachTheAnswersToShortCuts) {
+  ActiveInvolvementOptions fromHome;
+  fromHome.repetitions = 2;
+  fromHome.chainedRepetitions = 0;
+  const int withChains = chainedAnswersRight(interactionsOf(involvement()));
+  const int without = chainedAnswersRight(interactionsOf(
+      learnByActiveInvolvement(motionLibrary(), test::defaultMarkerSet(), fromHome)));
+  std::printf(
+      "fresh people chaining interactions, robot's answer right: %d of 84 (learned "
+      "from home alone: %d)\n",
+      withChains, without);
+  // Measured 84 of 84; learned from home alone 77, the seven misses all a Fist Hitting Request
+  // after held hands: four never answered, three answered as the high five or ten held before.
+  EXPECT_GE(withChains, 82);
+  EXPECT_GE(withChains - without, 4);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "mimetic/learning/interaction/paper_interactions.hpp"
 #include "mimetic/learning/interaction/rest_detector.hpp"
+#include "mimetic/learning/interaction/return_detector.hpp"
 #include "mimetic/learning/mocap/features.hpp"
 
 namespace mimetic::interaction {
@@ -136,7 +137,63 @@ FacingPair facingPair(Motion selfMotion, unsigned selfSeed, Motion partnerMotion
   const int total = std::max(pair.selfEnd, pair.partnerEnd) + rest;
   pair.self = onTimeline(self, Pose(), pair.selfStart, total);
   pair.partner = onTimeline(other, turn, pair.partnerStart, total);
+  pair.partnerPlace = turn;
   return pair;
+}
+
+const std::vector<Motion>& chainedFromMotions() {
+  static const std::vector<Motion> v{
+      Motion::HighTen,           Motion::RightHandHighFive,       Motion::LeftHandHighFive,
+      Motion::LowTenRequest,     Motion::RightHandLowFiveRequest, Motion::LeftHandLowFiveRequest,
+      Motion::FistHittingRequest};
+  return v;
+}
+
+FacingPair chainedPair(const FacingPair& pair, Motion held, unsigned heldSeed,
+                       const mocap::MarkerSet& set, const ActiveInvolvementOptions& options) {
+  const int rh = set.index("r_hand"), lh = set.index("l_hand");
+  if (rh < 0 || lh < 0) {
+    throw std::invalid_argument("marker set '" + set.name + "' has no r_hand / l_hand markers");
+  }
+  const MarkerSequence before = cleanPerformance(held, heldSeed, set);
+  int hand = rh;
+  Eigen::Vector3d at;
+  const int peak = reachPeak(before, {rh, lh}, hand, at);  // where the hands are held out
+  // `held` whole after a rest, then its peak held for heldSeconds up to the partner's motion.
+  const int rest = static_cast<int>(std::lround(options.restSeconds * kRate));
+  const int hold = static_cast<int>(std::lround(options.heldSeconds * kRate));
+  const int shift = std::max(0, rest + peak + hold - pair.partnerStart);
+  const int heldStart = pair.partnerStart + shift - hold - peak;
+  const int total = pair.partner.frameCount() + shift;
+  const int blend = std::max(1, static_cast<int>(std::lround(options.blendSeconds * kRate)));
+  FacingPair out = pair;
+  out.selfStart += shift;
+  out.selfEnd += shift;
+  out.partnerStart += shift;
+  out.partnerEnd += shift;
+  out.self.resize(total, pair.self.markerCount());
+  out.partner.resize(total, pair.partner.markerCount());
+  for (int f = 0; f < total; ++f) {
+    const int g = std::max(0, f - shift);  // the frame of the unchained pair
+    for (int i = 0; i < pair.self.markerCount(); ++i) {
+      if (pair.self.isVisible(g, i)) out.self.set(f, i, pair.self.position(g, i));
+    }
+    for (int i = 0; i < pair.partner.markerCount(); ++i) {
+      const int h = std::clamp(f - heldStart, 0, peak);
+      const bool heldSeen = before.isVisible(h, i);
+      const Eigen::Vector3d heldAt = pair.partnerPlace * before.position(h, i);
+      if (f < out.partnerStart) {
+        if (heldSeen) out.partner.set(f, i, heldAt);
+        continue;
+      }
+      if (!pair.partner.isVisible(g, i)) continue;
+      // From the held pose into the motion, as the simulated partner blends (smoothstep).
+      const double x = std::min(1.0, static_cast<double>(f - out.partnerStart) / blend);
+      const double b = heldSeen ? x * x * (3.0 - 2.0 * x) : 1.0;
+      out.partner.set(f, i, heldAt + b * (pair.partner.position(g, i) - heldAt));
+    }
+  }
+  return out;
 }
 
 HandPaths handPaths(const FacingPair& pair, const mocap::MarkerSet& set) {
@@ -164,17 +221,20 @@ std::vector<int> recognizePartner(const FacingPair& pair, const MotionPrimitiveL
   const hmm::Sequence obs = library.observations(features);
   OnlineMotionRecognizer recognizer(library);
   RestDetector rest(set);
+  ReturnDetector drawnBack(set);
   const int step = std::max(1, library.decimation());
   const int home = motionLabel(Motion::HomePositioning);
   std::vector<int> labels(static_cast<std::size_t>(pair.partner.frameCount()), -1);
   for (int t = 0; t < obs.frames(); ++t) {
     const MotionEstimate& e = recognizer.update(obs, t);
-    const bool resting = rest.update(
-        obs.values.col(t).data(),
+    const std::uint8_t* mask =
         obs.mask.empty()
             ? nullptr
-            : &obs.mask[static_cast<std::size_t>(t) * static_cast<std::size_t>(obs.dims())]);
-    const int label = resting                               ? home
+            : &obs.mask[static_cast<std::size_t>(t) * static_cast<std::size_t>(obs.dims())];
+    const bool resting = rest.update(obs.values.col(t).data(), mask);
+    const bool returning = drawnBack.update(obs.values.col(t).data(), mask);
+    if (resting) drawnBack.reset();
+    const int label = resting || returning                  ? home
                       : e.verdict == MotionVerdict::Known   ? e.label
                       : e.verdict == MotionVerdict::Unknown ? kUnknownLabel
                                                             : -1;
@@ -190,15 +250,20 @@ std::vector<int> recognizePartner(const FacingPair& pair, const MotionPrimitiveL
 ActiveInvolvementData learnByActiveInvolvement(const MotionPrimitiveLibrary& library,
                                                const mocap::MarkerSet& set,
                                                const ActiveInvolvementOptions& options) {
-  if (!(options.symbolRateHz > 0.0) || options.symbolRateHz > kRate || options.repetitions < 1) {
+  if (!(options.symbolRateHz > 0.0) || options.symbolRateHz > kRate || options.repetitions < 1 ||
+      options.chainedRepetitions < 0 || !(options.heldSeconds >= 0.0) ||
+      !(options.blendSeconds >= 0.0)) {
     throw std::invalid_argument(
-        "active involvement: symbolRateHz must be in (0, 100] and repetitions >= 1");
+        "active involvement: symbolRateHz must be in (0, 100], repetitions >= 1, "
+        "chainedRepetitions, heldSeconds and blendSeconds >= 0");
   }
   const int home = motionLabel(Motion::HomePositioning);
   const int every = static_cast<int>(std::lround(kRate / options.symbolRateHz));
   ActiveInvolvementData data;
   std::vector<std::vector<Correspondence>> perMotion(mocap::interactionMotions().size());
   unsigned seed = options.seed;
+  const std::vector<Motion>& from = chainedFromMotions();
+  std::size_t chains = 0;
   for (const InteractionSpec& spec : paperInteractions()) {
     data.names.push_back(spec.name);
     data.episodes.emplace_back();
@@ -207,22 +272,45 @@ ActiveInvolvementData learnByActiveInvolvement(const MotionPrimitiveLibrary& lib
         throw std::invalid_argument("active involvement: interaction '" + spec.name +
                                     "' needs a motion outside the library");
       }
-      for (int k = 0; k < options.repetitions; ++k) {
-        // Step 1: the robot replays its primitive; step 2: the partner answers.
-        const FacingPair pair =
+      // Home Positioning straight from held hands is the last interaction's return, not a
+      // reaction of its own (the return detector reads it as Home): not chained.
+      const int chainedHere = partner == Motion::HomePositioning ? 0 : options.chainedRepetitions;
+      for (int k = 0; k < options.repetitions + chainedHere; ++k) {
+        // Step 1: the robot replays its primitive; step 2: the partner answers, from home or
+        // (chained) straight from the hands it held out in another interaction.
+        const bool chained = k >= options.repetitions;
+        const FacingPair alone =
             facingPair(robot, seed, partner, seed + 5000, simulatedMeeting(robot), set, options);
+        // The hands meet as in the pair alone (the held pose before is another interaction's).
+        const Correspondence c = correspondenceType(handPaths(alone, set), options.contactRange);
+        if (!chained) perMotion[static_cast<std::size_t>(motionLabel(robot))].push_back(c);
+        const Motion held = chained ? from[chains++ % from.size()] : Motion::HomePositioning;
+        const FacingPair pair =
+            chained ? chainedPair(alone, held, seed + 5000, set, options) : alone;
         seed += 1;
         const std::vector<int> recognized = recognizePartner(pair, library, set);
-        const Correspondence c = correspondenceType(handPaths(pair, set), options.contactRange);
-        perMotion[static_cast<std::size_t>(motionLabel(robot))].push_back(c);
-        // Step 3's training sequence at the symbolic rate.
+        // What the held motion read as: in the reaction, those labels are the last interaction
+        // lingering in the recognizer's window, not the reaction (unless it is the same motion).
+        std::vector<std::uint8_t> lingering(mocap::interactionMotions().size(), 0);
+        if (chained && held != partner) {
+          for (int f = 0; f < pair.partnerStart; ++f) {
+            const int l = recognized[static_cast<std::size_t>(f)];
+            if (l >= 0 && l != home) lingering[static_cast<std::size_t>(l)] = 1;
+          }
+        }
+        // Step 3's training sequence at the symbolic rate. Before a chained reaction, Home: the
+        // interaction layer explains a short-cut's frames behind a lead-in of Home
+        // (interaction_tracker.hpp).
         Episode e;
         for (int f = 0; f < pair.self.frameCount(); f += every) {
           const bool robotActs = f >= pair.selfStart && f < pair.selfEnd;
           const bool partnerActs = f >= pair.partnerStart && f < pair.partnerEnd;
-          const int seen = recognized[static_cast<std::size_t>(f)];
+          const int seen =
+              chained && f < pair.partnerStart ? home : recognized[static_cast<std::size_t>(f)];
           e.robot.push_back(robotActs ? motionLabel(robot) : home);
-          e.partner.push_back(seen >= 0 ? seen : hmm::DiscreteSequence::kMissing);
+          e.partner.push_back(seen >= 0 && lingering[static_cast<std::size_t>(seen)] == 0
+                                  ? seen
+                                  : hmm::DiscreteSequence::kMissing);
           e.correspondence.push_back(
               static_cast<int>(robotActs && partnerActs ? c : Correspondence::None));
           if (seen >= 0) {

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "mimetic/control/se3.hpp"
 #include "mimetic/learning/interaction/hand_correspondence.hpp"
 #include "mimetic/learning/interaction/interaction_primitives.hpp"
 #include "mimetic/learning/interaction/interaction_tracker.hpp"
@@ -35,7 +36,25 @@ struct ActiveInvolvementOptions {
   /// Mark the partner's labels other than Home and its reaction's (the most frequent action
   /// label of the episode) missing: the recognizer's transients at a motion's onset.
   bool dropTransientLabels = true;
+  /// Further episodes per robot motion primitive in which the partner reacts straight from the
+  /// held hands of another interaction, without returning home (sec. 6.4's short-cuts), as
+  /// people who chain interactions do. The motion layer reads a reaction differently there: a
+  /// Fist Hitting Request from home reads as the fist or low-five answer, after a high ten as
+  /// itself, and the interaction learned from home alone never saw that reading (the robot did
+  /// not answer). Each chains from the next of chainedFromMotions(), in turn; 7 is one from each.
+  /// Short-cut experiments (17 minutes, seeds 1-3, cooperative answers): 0 -> 675 of 708, 3 ->
+  /// 675, 7 -> 690, 14 -> 688; 5 repetitions from home with 7 chained 691, 10 with 14 690.
+  /// Fewer than 7 leave out held poses, and a reading seen once decides by chance.
+  int chainedRepetitions = 7;
+  /// [s] the partner holds the last interaction's hands out this long before it reacts ...
+  double heldSeconds = 1.0;
+  /// [s] ... and blends from the held pose into the reaction (the simulated partner's blend).
+  double blendSeconds = 0.4;
 };
+
+/// The motions a partner holds out when it starts an interaction (the high fives and ten, the
+/// requests): where chained episodes start from.
+const std::vector<mocap::Motion>& chainedFromMotions();
 
 /// A synthetic person (mocap::randomSubject(m, seed)) performing `m` at 100 Hz without marker
 /// noise, occlusions, label swaps or placement: a body, not a recording.
@@ -46,6 +65,7 @@ struct FacingPair {
   mocap::MarkerSequence self, partner;   ///< equal frame counts, rest added before and after
   int selfStart = 0, selfEnd = 0;        ///< frames where self performs its motion
   int partnerStart = 0, partnerEnd = 0;  ///< frames where the partner performs its motion
+  Pose partnerPlace;                     ///< the partner's clip placed in the world by this
 };
 
 /// How the simulated partner, like a person who knows the interaction, meets the other's
@@ -64,11 +84,19 @@ FacingPair facingPair(mocap::Motion selfMotion, unsigned selfSeed, mocap::Motion
                       unsigned partnerSeed, Correspondence meeting, const mocap::MarkerSet& set,
                       const ActiveInvolvementOptions& options = {});
 
+/// `pair` with the partner performing `held` up to its reach peak and holding that pose for
+/// `options.heldSeconds` until it starts its motion, then blending from the held pose into it
+/// over `options.blendSeconds`: a short-cut from another interaction. Frames are added in front so
+/// `held` is performed whole after a rest; self holds its first frame there.
+FacingPair chainedPair(const FacingPair& pair, mocap::Motion held, unsigned heldSeed,
+                       const mocap::MarkerSet& set, const ActiveInvolvementOptions& options = {});
+
 /// The hands (r_hand, l_hand markers) of a pair, in self's starting pelvis frame.
 HandPaths handPaths(const FacingPair& pair, const mocap::MarkerSet& set);
 
 /// The partner's online-recognized label per 100 Hz frame (kUnknownLabel for Unknown, -1 while
-/// Pending), as the robot's recognizer reports it live.
+/// Pending), as the robot's symbolic layer reports it live: Home while the partner rests or
+/// draws a hand back (rest_detector.hpp, return_detector.hpp).
 std::vector<int> recognizePartner(const FacingPair& pair, const MotionPrimitiveLibrary& library,
                                   const mocap::MarkerSet& set);
 
