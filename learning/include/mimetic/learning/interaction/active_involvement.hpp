@@ -5,6 +5,9 @@
 // recognized online with the motion primitives (the same recognizer the robot runs live), the
 // hands' correspondence is measured, and the sequence of (robot label, recognized partner
 // label, correspondence) becomes an episode of the interaction (step 3's training data).
+// Beyond the paper: the partner also reacts straight from the hands it held out in another
+// interaction (chained episodes, sec. 6.4's short-cuts), where the motion layer reads some
+// reactions differently than from home.
 //
 // The robot's replay is represented by the replayed motion's markers (a synthetic performer of
 // the primitive standing where the robot stands): what matters here is when the robot acts and
