@@ -335,7 +335,11 @@ void SimulatedPartner::run() {
       to.p.z() = own.z();
     }
     to.p += offset;
-    if (chained) to = place;  // no step either
+    // No step either: the symbolic layer's features are anchored on the last rest, and a body
+    // that moves without resting reads as another motion (stepping during a chained reach:
+    // 8 of 673 short-cuts answered). So a chain's palms stay where its first interaction was
+    // done, and the later ones often beyond the robot's reach.
+    if (chained) to = place;
     PartnerAction a;
     a.motion = motion;
     a.offset = offset;

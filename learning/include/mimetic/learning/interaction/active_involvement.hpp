@@ -42,12 +42,14 @@ struct ActiveInvolvementOptions {
   /// Further episodes per robot motion primitive in which the partner reacts straight from the
   /// held hands of another interaction, without returning home (sec. 6.4's short-cuts), as
   /// people who chain interactions do. The motion layer reads a reaction differently there: a
-  /// Fist Hitting Request from home reads as the fist or low-five answer, after a high ten as
-  /// itself, and the interaction learned from home alone never saw that reading (the robot did
-  /// not answer). Each chains from the next of chainedFromMotions(), in turn; 7 is one from each.
-  /// Short-cut experiments (17 minutes, seeds 1-3, cooperative answers): 0 -> 675 of 708, 3 ->
-  /// 675, 7 -> 690, 14 -> 688; 5 repetitions from home with 7 chained 691, 10 with 14 690.
-  /// Fewer than 7 leave out held poses, and a reading seen once decides by chance.
+  /// Fist Hitting Request from home reads as the fist or low-five answer, after a high five or
+  /// ten as itself, and the interaction learned from home alone never saw that reading (the
+  /// robot did not answer). Each chains from the next of chainedFromMotions(), in turn; 7 is one
+  /// from each. Short-cut experiments (17 minutes, seeds 1-3, cooperative answers), at these
+  /// defaults 691 of 708 (held-out seeds 4-6: 701 of 704). Swept before the hold and the lingering
+  /// labels were added: 0 -> 675, 3 -> 675, 7 -> 690, 14 -> 688; 5 repetitions from home with 7
+  /// chained 691, 10 with 14 690. Fewer than 7 leave out held poses, and a reading seen once
+  /// decides by chance.
   int chainedRepetitions = 7;
   /// [s] the partner holds the last interaction's hands out this long before it reacts ...
   double heldSeconds = 1.0;
