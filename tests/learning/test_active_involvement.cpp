@@ -37,11 +37,6 @@ InteractionLibrary interactionsOf(const ActiveInvolvementData& d) {
                                    motionLabel(Motion::HomePositioning));
 }
 
-// The motions a partner starts an interaction with (the robot answers them).
-const std::vector<Motion>& starts() {
-  return chainedFromMotions();
-}
-
 // The robot's answer to the partner's motion that begins at 100 Hz frame `from` of `labels`: the
 // last decision taken from there on (an early one on the motion's onset, which every motion
 // shares with leaving home, is revised once the label settles), -1 if none. The firmware's
@@ -67,8 +62,8 @@ int answerFrom(const InteractionLibrary& lib, const std::vector<int>& labels, in
 // how many of the 7 x 6 x 2 the robot answers cooperatively.
 int chainedAnswersRight(const InteractionLibrary& lib) {
   int right = 0;
-  for (const Motion next : starts()) {
-    for (const Motion held : starts()) {
+  for (const Motion next : startingMotions()) {
+    for (const Motion held : startingMotions()) {
       if (held == next) continue;
       for (unsigned person = 0; person < 2; ++person) {
         const FacingPair pair =
@@ -112,7 +107,7 @@ TEST(ActiveInvolvement, EpisodesForEveryInteractionWithTheMeasuredCorrespondence
 TEST(ActiveInvolvement, FreshPeopleStartInteractionsAndTheRobotAnswers) {
   const InteractionLibrary lib = interactionsOf(involvement());
   int right = 0, rightAnyAction = 0, total = 0;
-  for (Motion m : starts()) {
+  for (Motion m : startingMotions()) {
     std::printf("  %-28s answered:", mocap::motionName(m));
     for (unsigned person = 0; person < 3; ++person) {
       // A person who has not been seen starts the interaction; the robot is at rest.

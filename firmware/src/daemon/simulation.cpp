@@ -35,15 +35,6 @@ hal::can::InProcessEndpointConfig endpoint(const std::string& name) {
 // up throughout: no observer could tell two interactions from one long hold.)
 constexpr double kShortcutEntrySeconds = 0.0;
 
-// The interactions a person starts (the robot answers): the symmetric ones and the requests.
-const std::vector<Motion>& starters() {
-  static const std::vector<Motion> m{
-      Motion::HighTen,           Motion::RightHandHighFive,       Motion::LeftHandHighFive,
-      Motion::LowTenRequest,     Motion::RightHandLowFiveRequest, Motion::LeftHandLowFiveRequest,
-      Motion::FistHittingRequest};
-  return m;
-}
-
 Eigen::Vector3d palmOf(const mocap::MarkerSet& set, const std::vector<Eigen::Vector3d>& p,
                        bool right) {
   const Eigen::Vector3d wrist =
@@ -281,9 +272,10 @@ void SimulatedPartner::run() {
     const bool chained = options_.shortcuts && !actions_.empty();
     restUntil = now + static_cast<std::int64_t>(
                           (chained ? 0.0 : pick(options_.restMin, options_.restMax)) * 1e9);
-    const Motion motion = starters()[std::min(
-        starters().size() - 1,
-        static_cast<std::size_t>(unit(rng_) * static_cast<double>(starters().size())))];
+    const Motion motion = interaction::startingMotions()[std::min(
+        interaction::startingMotions().size() - 1,
+        static_cast<std::size_t>(unit(rng_) *
+                                 static_cast<double>(interaction::startingMotions().size())))];
     from = place;
     const PrimitiveReference& answer = refs_.primitives[static_cast<std::size_t>(
         interaction::motionLabel(interaction::cooperativeAnswer(motion)))];

@@ -141,14 +141,6 @@ FacingPair facingPair(Motion selfMotion, unsigned selfSeed, Motion partnerMotion
   return pair;
 }
 
-const std::vector<Motion>& chainedFromMotions() {
-  static const std::vector<Motion> v{
-      Motion::HighTen,           Motion::RightHandHighFive,       Motion::LeftHandHighFive,
-      Motion::LowTenRequest,     Motion::RightHandLowFiveRequest, Motion::LeftHandLowFiveRequest,
-      Motion::FistHittingRequest};
-  return v;
-}
-
 FacingPair chainedPair(const FacingPair& pair, Motion held, unsigned heldSeed,
                        const mocap::MarkerSet& set, const ActiveInvolvementOptions& options) {
   const int rh = set.index("r_hand"), lh = set.index("l_hand");
@@ -262,7 +254,7 @@ ActiveInvolvementData learnByActiveInvolvement(const MotionPrimitiveLibrary& lib
   ActiveInvolvementData data;
   std::vector<std::vector<Correspondence>> perMotion(mocap::interactionMotions().size());
   unsigned seed = options.seed;
-  const std::vector<Motion>& from = chainedFromMotions();
+  const std::vector<Motion>& from = startingMotions();
   std::size_t chains = 0;
   for (const InteractionSpec& spec : paperInteractions()) {
     data.names.push_back(spec.name);

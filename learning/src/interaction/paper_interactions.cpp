@@ -47,6 +47,14 @@ bool isRequest(Motion m) noexcept {
   }
 }
 
+const std::vector<Motion>& startingMotions() {
+  static const std::vector<Motion> v{
+      Motion::HighTen,           Motion::RightHandHighFive,       Motion::LeftHandHighFive,
+      Motion::LowTenRequest,     Motion::RightHandLowFiveRequest, Motion::LeftHandLowFiveRequest,
+      Motion::FistHittingRequest};
+  return v;
+}
+
 std::vector<std::uint8_t> requestLabelMask() {
   const std::vector<Motion>& all = mocap::interactionMotions();
   std::vector<std::uint8_t> mask(all.size(), 0);

@@ -44,22 +44,18 @@ struct ActiveInvolvementOptions {
   /// people who chain interactions do. The motion layer reads a reaction differently there: a
   /// Fist Hitting Request from home reads as the fist or low-five answer, after a high five or
   /// ten as itself, and the interaction learned from home alone never saw that reading (the
-  /// robot did not answer). Each chains from the next of chainedFromMotions(), in turn; 7 is one
-  /// from each. Short-cut experiments (17 minutes, seeds 1-3, cooperative answers), at these
-  /// defaults 691 of 708 (held-out seeds 4-6: 701 of 704). Swept before the hold and the lingering
-  /// labels were added: 0 -> 675, 3 -> 675, 7 -> 690, 14 -> 688; 5 repetitions from home with 7
-  /// chained 691, 10 with 14 690. Fewer than 7 leave out held poses, and a reading seen once
-  /// decides by chance.
+  /// robot did not answer). Each chains from the next of startingMotions()
+  /// (paper_interactions.hpp), in turn; 7 is one from each. Short-cut experiments (17 minutes,
+  /// seeds 1-3, cooperative answers), at these defaults 691 of 708 (held-out seeds 4-6: 701 of
+  /// 704). Swept before the hold and the lingering labels were added: 0 -> 675, 3 -> 675, 7 -> 690,
+  /// 14 -> 688; 5 repetitions from home with 7 chained 691, 10 with 14 690. Fewer than 7 leave out
+  /// held poses, and a reading seen once decides by chance.
   int chainedRepetitions = 7;
   /// [s] the partner holds the last interaction's hands out this long before it reacts ...
   double heldSeconds = 1.0;
   /// [s] ... and blends from the held pose into the reaction (the simulated partner's blend).
   double blendSeconds = 0.4;
 };
-
-/// The motions a partner holds out when it starts an interaction (the high fives and ten, the
-/// requests): where chained episodes start from.
-const std::vector<mocap::Motion>& chainedFromMotions();
 
 /// A synthetic person (mocap::randomSubject(m, seed)) performing `m` at 100 Hz without marker
 /// noise, occlusions, label swaps or placement: a body, not a recording.

@@ -32,6 +32,11 @@ mocap::Motion cooperativeAnswer(mocap::Motion m) noexcept;
 /// motions only the initiator of an interaction performs.
 bool isRequest(mocap::Motion m) noexcept;
 
+/// The motions a person starts an interaction with, for the other side to answer: the high
+/// fives and the high ten, and the four requests (the simulated partner's repertoire, and the
+/// held poses active involvement chains from).
+const std::vector<mocap::Motion>& startingMotions();
+
 /// One byte per label of mocap::interactionMotions(), 1 for the requests: what a robot that
 /// answers (the partner initiates) never performs (TrackerOptions::excludedRobotActions).
 std::vector<std::uint8_t> requestLabelMask();
