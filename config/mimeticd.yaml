@@ -28,7 +28,9 @@ mocap:                                  # the marker stream over UDP
 loop:                                   # the real-time loop and process setup (STYLE.md practice 5)
   period_ms: 2                          # ms, 0.5..10: control period
   rt_priority: 80                       # 0..99: SCHED_FIFO priority of the loop thread; 0 = no SCHED_FIFO
-  rt_cpu: -1                            # -1..1023: CPU the loop thread is pinned to; -1 = not pinned
+  rt_cpu: 1                             # -1..1023: CPU the loop thread is pinned to; -1 = not pinned
+  reserve_rt_cpu: true                  # true|false: with rt_cpu >= 0, the daemon's other threads stay off that CPU
+  keep_cpu_awake: true                  # true|false: with rt_cpu >= 0, a SCHED_IDLE spinner keeps that CPU from idling between ticks
   lock_memory: true                     # true|false: mlockall at start
   overrun_fault_after: 5                # cycles, 1..1000: consecutive overruns that are a fault
   setup_failure: warning                # fatal|warning: a failed setup step stops mimeticd or is reported

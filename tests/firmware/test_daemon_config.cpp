@@ -109,6 +109,8 @@ TEST(DaemonConfigShipped, DevelopmentConfigStatesTheDefaults) {
   EXPECT_EQ(c.loop.periodMs, d.loop.periodMs);
   EXPECT_EQ(c.loop.rtPriority, d.loop.rtPriority);
   EXPECT_EQ(c.loop.rtCpu, d.loop.rtCpu);
+  EXPECT_EQ(c.loop.reserveRtCpu, d.loop.reserveRtCpu);
+  EXPECT_EQ(c.loop.keepCpuAwake, d.loop.keepCpuAwake);
   EXPECT_EQ(c.loop.lockMemory, d.loop.lockMemory);
   EXPECT_EQ(c.loop.overrunFaultAfter, d.loop.overrunFaultAfter);
   EXPECT_EQ(c.loop.setupFailure, d.loop.setupFailure);
@@ -335,9 +337,10 @@ TEST_F(DaemonConfigTest, UnknownTopLevelKeyListsTheAllowed) {
 
 TEST_F(DaemonConfigTest, UnknownNestedKeyListsTheAllowed) {
   const std::string m = errorOf(std::string(kRequired) + "loop:\n  perod_ms: 2\n");
-  expectHas(m,
-            "loop.perod_ms: unknown key; allowed here: period_ms, rt_priority, rt_cpu, "
-            "lock_memory, overrun_fault_after, setup_failure");
+  expectHas(
+      m,
+      "loop.perod_ms: unknown key; allowed here: period_ms, rt_priority, rt_cpu, reserve_rt_cpu, "
+      "keep_cpu_awake, lock_memory, overrun_fault_after, setup_failure");
 }
 
 TEST_F(DaemonConfigTest, UnknownKeyWithoutValue) {

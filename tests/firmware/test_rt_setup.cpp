@@ -50,7 +50,8 @@ void onScratchThread(Body body) {
 TEST(RtSetup, EveryStepHasAName) {
   for (auto step :
        {rt::SetupStep::kLockMemory, rt::SetupStep::kPrefaultStack, rt::SetupStep::kTimerSlack,
-        rt::SetupStep::kSchedFifo, rt::SetupStep::kCpuAffinity, rt::SetupStep::kThreadAttributes}) {
+        rt::SetupStep::kSchedFifo, rt::SetupStep::kCpuAffinity, rt::SetupStep::kThreadAttributes,
+        rt::SetupStep::kReserveCpu, rt::SetupStep::kKeepCpuAwake}) {
     EXPECT_STRNE(rt::toString(step), "unknown step");
   }
 }

@@ -17,6 +17,7 @@
 #include "mimetic/firmware/daemon/simulation.hpp"
 #include "mimetic/firmware/daemon/symbolic_layer.hpp"
 #include "mimetic/firmware/rt/atomic_file.hpp"
+#include "mimetic/firmware/rt/cpu_keeper.hpp"
 #include "mimetic/firmware/rt/tick_clock.hpp"
 #include "mimetic/firmware/shell/shell.hpp"
 #include "mimetic/firmware/shell/shell_server.hpp"
@@ -151,6 +152,11 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
   recorder.start();
   const rt::SetupReport threadReport = thread.start();
   if (!threadReport.allSucceeded()) say("loop thread: %s", threadReport.describe().c_str());
+  rt::CpuKeeper keeper;
+  if (rtSetup.keepCpuAwake) {
+    const rt::StepReport kept = keeper.start(rtSetup.cpu);
+    if (kept.outcome == rt::StepOutcome::kFailed) say("warning: %s", kept.message.c_str());
+  }
   std::unique_ptr<SimulatedPartner> partner;
 
   // ---- the session ----
@@ -190,6 +196,7 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
   // ---- stop: the loop first (it commands the drives), then the others ----
   thread.requestStop();
   thread.join();
+  keeper.stop();
   if (partner) partner->stop();
   symbolic.stop();
   damping.stop();

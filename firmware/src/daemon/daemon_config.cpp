@@ -166,6 +166,10 @@ void declare(V& v, C& c) {
              "SCHED_FIFO priority of the loop thread; 0 = no SCHED_FIFO");
     v.number("rt_cpu", c.loop.rtCpu, Range{-1, 1023}, "",
              "CPU the loop thread is pinned to; -1 = not pinned");
+    v.boolean("reserve_rt_cpu", c.loop.reserveRtCpu,
+              "with rt_cpu >= 0: the daemon's other threads stay off that CPU");
+    v.boolean("keep_cpu_awake", c.loop.keepCpuAwake,
+              "with rt_cpu >= 0: a SCHED_IDLE spinner keeps that CPU from idling between ticks");
     v.boolean("lock_memory", c.loop.lockMemory, "mlockall(MCL_CURRENT | MCL_FUTURE) at start");
     v.number("overrun_fault_after", c.loop.overrunFaultAfter, Range{1, 1000}, "cycles",
              "consecutive overruns that are a fault");

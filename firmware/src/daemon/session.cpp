@@ -108,6 +108,8 @@ rt::RtSetup rtSetupOf(const DaemonConfig& c) {
   s.periodNs = static_cast<std::int64_t>(c.loop.periodMs * 1e6);
   s.fifoPriority = c.loop.rtPriority;
   s.cpu = c.loop.rtCpu;
+  s.reserveCpu = c.loop.reserveRtCpu;
+  s.keepCpuAwake = c.loop.keepCpuAwake;
   s.lockMemory = c.loop.lockMemory;
   s.overrunFaultAfter = c.loop.overrunFaultAfter;
   s.onFailure = c.loop.setupFailure;

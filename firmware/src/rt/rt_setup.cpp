@@ -56,6 +56,10 @@ const char* toString(SetupStep step) noexcept {
       return "CPU affinity";
     case SetupStep::kThreadAttributes:
       return "thread attributes";
+    case SetupStep::kReserveCpu:
+      return "CPU reserved for the loop";
+    case SetupStep::kKeepCpuAwake:
+      return "CPU kept awake";
   }
   return "unknown step";
 }
@@ -189,6 +193,32 @@ StepReport pinToCpu(int cpu) {
   return succeeded(SetupStep::kCpuAffinity, what + ": ok");
 }
 
+StepReport reserveCpuForLoop(int cpu) {
+  const std::string what = "CPU " + std::to_string(cpu) + " reserved for the loop";
+  if (cpu < 0) {
+    return {SetupStep::kReserveCpu, StepOutcome::kSkipped, 0, "CPU reservation: skipped"};
+  }
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (pthread_getaffinity_np(pthread_self(), sizeof allowed, &allowed) != 0 || cpu >= CPU_SETSIZE ||
+      !CPU_ISSET(static_cast<std::size_t>(cpu), &allowed)) {
+    return failed(SetupStep::kReserveCpu, EINVAL,
+                  what + ": " + errnoText(EINVAL) + " (not among the " +
+                      std::to_string(CPU_COUNT(&allowed)) + " CPUs this process may use)");
+  }
+  if (CPU_COUNT(&allowed) < 2) {
+    return failed(SetupStep::kReserveCpu, EINVAL,
+                  what + ": " + errnoText(EINVAL) +
+                      " (the only CPU this process may use; the other threads need another)");
+  }
+  CPU_CLR(static_cast<std::size_t>(cpu), &allowed);
+  if (const int rc = pthread_setaffinity_np(pthread_self(), sizeof allowed, &allowed); rc != 0) {
+    return failed(SetupStep::kReserveCpu, rc, what + ": " + errnoText(rc));
+  }
+  return succeeded(SetupStep::kReserveCpu, what + ": ok (the other threads on " +
+                                               std::to_string(CPU_COUNT(&allowed)) + " CPUs)");
+}
+
 SetupReport setupProcess(const RtSetup& setup) {
   SetupReport report;
   report.policy = setup.onFailure;
@@ -197,6 +227,7 @@ SetupReport setupProcess(const RtSetup& setup) {
   } else {
     report.steps.push_back({SetupStep::kLockMemory, StepOutcome::kSkipped, 0, "mlockall: skipped"});
   }
+  if (setup.reserveCpu) report.steps.push_back(reserveCpuForLoop(setup.cpu));
   return report;
 }
 

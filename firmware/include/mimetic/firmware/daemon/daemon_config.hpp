@@ -49,10 +49,16 @@ struct MocapSection {
 
 /// The 2 ms loop and the process setup (STYLE.md practice 5), mapped onto rt::RtSetup.
 struct LoopSection {
-  double periodMs = 2.0;   ///< [ms] 0.5..10: control period
-  int rtPriority = 80;     ///< SCHED_FIFO priority 0..99 of the loop thread; 0: no SCHED_FIFO
-  int rtCpu = -1;          ///< CPU 0..1023 the loop thread is pinned to; -1: not pinned
-  bool lockMemory = true;  ///< mlockall(MCL_CURRENT | MCL_FUTURE) at start
+  double periodMs = 2.0;  ///< [ms] 0.5..10: control period
+  int rtPriority = 80;    ///< SCHED_FIFO priority 0..99 of the loop thread; 0: no SCHED_FIFO
+  /// CPU 0..1023 the loop thread is pinned to; -1: not pinned. CPU 1 by default: the loop
+  /// owns the second core of the 2-core development machine and of the robot's controller.
+  int rtCpu = 1;
+  /// With rt_cpu >= 0: the daemon's other threads stay off that CPU (rt::reserveCpuForLoop).
+  bool reserveRtCpu = true;
+  /// With rt_cpu >= 0: a SCHED_IDLE spinner keeps that CPU from idling (rt::CpuKeeper).
+  bool keepCpuAwake = true;
+  bool lockMemory = true;               ///< mlockall(MCL_CURRENT | MCL_FUTURE) at start
   std::uint32_t overrunFaultAfter = 5;  ///< [cycles] 1..1000 consecutive overruns that fault
   /// Whether a failed setup step stops the daemon (fatal: the robot) or only warns.
   rt::SetupFailurePolicy setupFailure = rt::SetupFailurePolicy::kWarning;

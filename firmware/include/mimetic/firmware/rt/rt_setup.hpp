@@ -28,6 +28,11 @@ struct RtSetup {
   std::size_t threadStackBytes = 512 * 1024;   ///< stack of the loop thread; 0: the default
   std::uint32_t overrunFaultAfter = 3;         ///< consecutive overruns that are a fault
   SetupFailurePolicy onFailure = SetupFailurePolicy::kWarning;
+  /// With cpu >= 0: the process's other threads stay off that CPU (reserveCpuForLoop), so
+  /// their work neither delays the loop nor evicts its data from the CPU's caches.
+  bool reserveCpu = false;
+  /// With cpu >= 0: a SCHED_IDLE thread spins on that CPU between ticks (cpu_keeper.hpp).
+  bool keepCpuAwake = false;
 };
 
 enum class SetupStep : std::uint8_t {
@@ -37,6 +42,8 @@ enum class SetupStep : std::uint8_t {
   kSchedFifo,
   kCpuAffinity,
   kThreadAttributes,  ///< creating the loop thread with SCHED_FIFO / affinity attributes
+  kReserveCpu,        ///< the other threads kept off the loop's CPU
+  kKeepCpuAwake,      ///< the loop's CPU kept out of its idle state (cpu_keeper.hpp)
 };
 /// e.g. "mlockall", "SCHED_FIFO". Static storage.
 const char* toString(SetupStep step) noexcept;
@@ -79,13 +86,19 @@ StepReport setFifoPriority(int priority);
 /// Pins the calling thread to `cpu`.
 StepReport pinToCpu(int cpu);
 
+/// Keeps every thread the calling thread creates from now on off `cpu`: its affinity becomes
+/// the CPUs it may use less `cpu` (threads inherit it). Call from main before creating the
+/// daemon's threads; the loop thread pins itself to `cpu` afterwards. Fails with EINVAL when
+/// `cpu` is not among the allowed CPUs (nothing to reserve) or is the only one.
+StepReport reserveCpuForLoop(int cpu);
+
 /// The hint after the errno text of a refused SCHED_FIFO request, e.g. " (RLIMIT_RTPRIO is 0;
 /// raise LimitRTPRIO or grant CAP_SYS_NICE)" for EPERM; empty when there is none. Shared with
 /// PeriodicThread's thread-attribute path.
 std::string fifoFailureHint(int priority, int error);
 
-/// The process-wide steps (mlockall when setup.lockMemory); call once from main before
-/// creating threads.
+/// The process-wide steps (mlockall when setup.lockMemory, the loop's CPU reserved when
+/// setup.reserveCpu); call once from main before creating threads.
 SetupReport setupProcess(const RtSetup& setup);
 /// The per-thread steps for the calling thread: timer slack, SCHED_FIFO, CPU pinning, stack
 /// pre-fault (each only when requested).

@@ -1,0 +1,53 @@
+#pragma once
+// Keeps the loop's CPU awake between ticks: a SCHED_IDLE thread pinned to it spins on the
+// CPU's pause instruction, so the CPU never enters its idle state (HLT) while the loop sleeps.
+//
+// Why: on a virtual machine a halted virtual CPU is given back to the host, and the loop's
+// wake-up then waits for the host to schedule it again, on caches other guests have used.
+// Measured on the 2-core development VM, `mimeticd --sim --duration 60`, the loop on CPU 1 and
+// the other threads off it: without the keeper, wake-up p99 281 us, p99.9 2207 us, 106 wake-ups
+// over 1 ms, the firmware's compute p99.9 122 us; with it (three runs), wake-up p99 37-54 us,
+// p99.9 60-113 us, 3-5 over 1 ms, compute p99.9 61-86 us. On bare metal the same trade is
+// `idle=poll` or a PM QoS latency request: one core's power for latency.
+//
+// SCHED_IDLE takes only what nothing else wants: the SCHED_FIFO loop preempts the spinner at
+// once, and any normal thread on that CPU gets it as if the spinner were not there.
+
+#include <pthread.h>
+
+#include <atomic>
+#include <cstdint>
+
+#include "mimetic/firmware/rt/rt_setup.hpp"
+
+namespace mimetic::firmware::rt {
+
+class CpuKeeper {
+ public:
+  CpuKeeper() = default;
+  ~CpuKeeper();  ///< stops a running spinner
+  CpuKeeper(const CpuKeeper&) = delete;
+  CpuKeeper& operator=(const CpuKeeper&) = delete;
+
+  /// Starts the spinner on `cpu` (SCHED_IDLE, pinned). Skipped for cpu < 0; fails (with the
+  /// reason, no thread) when the CPU cannot be used or the thread cannot be created. Throws
+  /// std::logic_error if already running. Not real-time safe.
+  StepReport start(int cpu);
+  /// Ends the spinner and joins it (no-op when none).
+  void stop() noexcept;
+  bool running() const noexcept { return running_; }
+  /// The spinner's thread (valid while running), for checks of its policy and affinity.
+  pthread_t nativeHandle() const noexcept { return thread_; }
+  /// Spins done so far (a spinner that is starved does not count up).
+  std::uint64_t spins() const noexcept { return spins_.load(std::memory_order_relaxed); }
+
+ private:
+  static void* spin(void* self) noexcept;
+
+  pthread_t thread_{};
+  bool running_ = false;
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> spins_{0};
+};
+
+}  // namespace mimetic::firmware::rt

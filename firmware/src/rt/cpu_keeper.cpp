@@ -1,0 +1,85 @@
+#include "mimetic/firmware/rt/cpu_keeper.hpp"
+
+#include <sched.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+
+namespace mimetic::firmware::rt {
+
+namespace {
+
+// The CPU's spin-wait hint: it saves power and frees the pipeline for a sibling hyperthread,
+// and costs nothing when the loop preempts.
+inline void cpuRelax() noexcept {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__) || defined(__arm__)
+  asm volatile("yield");
+#endif
+}
+
+}  // namespace
+
+CpuKeeper::~CpuKeeper() {
+  stop();
+}
+
+StepReport CpuKeeper::start(int cpu) {
+  if (running_) throw std::logic_error("CpuKeeper::start: already running");
+  const std::string what = "CPU " + std::to_string(cpu) + " kept awake (SCHED_IDLE spinner)";
+  if (cpu < 0) {
+    return {SetupStep::kKeepCpuAwake, StepOutcome::kSkipped, 0, "CPU kept awake: skipped"};
+  }
+  const auto refuse = [&](int rc, const std::string& why) {
+    return StepReport{SetupStep::kKeepCpuAwake, StepOutcome::kFailed, rc,
+                      what + ": " + std::generic_category().message(rc) + why};
+  };
+  if (cpu >= CPU_SETSIZE) return refuse(EINVAL, " (above CPU_SETSIZE)");
+  pthread_attr_t attr;
+  pthread_attr_init(&attr);
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(static_cast<std::size_t>(cpu), &set);
+  int rc = pthread_attr_setaffinity_np(&attr, sizeof set, &set);
+  if (rc == 0) rc = pthread_attr_setstacksize(&attr, 64 * 1024);
+  stop_.store(false, std::memory_order_relaxed);
+  spins_.store(0, std::memory_order_relaxed);
+  if (rc == 0) rc = pthread_create(&thread_, &attr, &CpuKeeper::spin, this);
+  pthread_attr_destroy(&attr);
+  if (rc == EINVAL) return refuse(rc, " (no such CPU among those this process may use)");
+  if (rc != 0) return refuse(rc, "");
+  // glibc's thread attributes take only SCHED_OTHER, FIFO and RR: the policy is set on the
+  // running thread (it spins at normal priority for those few microseconds).
+  const sched_param param{};  // SCHED_IDLE takes priority 0
+  rc = pthread_setschedparam(thread_, SCHED_IDLE, &param);
+  if (rc != 0) {
+    running_ = true;
+    stop();
+    return refuse(rc, " (setting SCHED_IDLE)");
+  }
+  running_ = true;
+  return {SetupStep::kKeepCpuAwake, StepOutcome::kSucceeded, 0, what + ": ok"};
+}
+
+void CpuKeeper::stop() noexcept {
+  if (!running_) return;
+  stop_.store(true, std::memory_order_relaxed);
+  pthread_join(thread_, nullptr);
+  running_ = false;
+}
+
+void* CpuKeeper::spin(void* self) noexcept {
+  auto& keeper = *static_cast<CpuKeeper*>(self);
+  std::uint64_t n = 0;
+  while (!keeper.stop_.load(std::memory_order_relaxed)) {
+    cpuRelax();
+    keeper.spins_.store(++n, std::memory_order_relaxed);  // a plain store: no locked add
+  }
+  return nullptr;
+}
+
+}  // namespace mimetic::firmware::rt

@@ -1,0 +1,111 @@
+// The loop's CPU to itself: reserveCpuForLoop keeps the threads created afterwards off it, and
+// CpuKeeper spins on it at SCHED_IDLE. Checked through the kernel's view of the threads (their
+// affinity and policy), on whichever CPUs this machine lets the test use.
+#include <gtest/gtest.h>
+
+#include <pthread.h>
+#include <sched.h>
+
+#include <string>
+#include <thread>
+
+#include "mimetic/firmware/rt/cpu_keeper.hpp"
+#include "mimetic/firmware/rt/rt_setup.hpp"
+
+namespace rt = mimetic::firmware::rt;
+
+namespace {
+
+cpu_set_t affinityOf(pthread_t thread) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  EXPECT_EQ(pthread_getaffinity_np(thread, sizeof set, &set), 0);
+  return set;
+}
+
+int firstCpuOf(const cpu_set_t& set) {
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (CPU_ISSET(static_cast<std::size_t>(c), &set)) return c;
+  }
+  return -1;
+}
+
+}  // namespace
+
+TEST(CpuKeeper, SpinsOnlyOnItsCpuAtIdlePriorityUntilStopped) {
+  const int cpu = firstCpuOf(affinityOf(pthread_self()));
+  ASSERT_GE(cpu, 0);
+  rt::CpuKeeper keeper;
+  const rt::StepReport report = keeper.start(cpu);
+  ASSERT_EQ(report.outcome, rt::StepOutcome::kSucceeded) << report.message;
+  EXPECT_NE(report.message.find("CPU " + std::to_string(cpu)), std::string::npos);
+  ASSERT_TRUE(keeper.running());
+
+  int policy = -1;
+  sched_param param{};
+  ASSERT_EQ(pthread_getschedparam(keeper.nativeHandle(), &policy, &param), 0);
+  EXPECT_EQ(policy, SCHED_IDLE);
+  const cpu_set_t set = affinityOf(keeper.nativeHandle());
+  EXPECT_EQ(CPU_COUNT(&set), 1);
+  EXPECT_TRUE(CPU_ISSET(static_cast<std::size_t>(cpu), &set));
+  // It spins (this thread sleeps, so the CPU is free for it).
+  while (keeper.spins() == 0) std::this_thread::yield();
+  EXPECT_THROW(keeper.start(cpu), std::logic_error);
+
+  keeper.stop();
+  EXPECT_FALSE(keeper.running());
+  const std::uint64_t spins = keeper.spins();
+  std::this_thread::yield();
+  EXPECT_EQ(keeper.spins(), spins);  // joined: nothing counts any more
+}
+
+TEST(CpuKeeper, ACpuTheProcessCannotUseIsRefusedWithTheReason) {
+  rt::CpuKeeper keeper;
+  const rt::StepReport report = keeper.start(1023);
+  EXPECT_EQ(report.outcome, rt::StepOutcome::kFailed);
+  EXPECT_NE(report.error, 0);
+  EXPECT_NE(report.message.find("CPU 1023"), std::string::npos) << report.message;
+  EXPECT_NE(report.message.find("no such CPU"), std::string::npos) << report.message;
+  EXPECT_FALSE(keeper.running());
+}
+
+TEST(CpuKeeper, NoCpuMeansNoSpinner) {
+  rt::CpuKeeper keeper;
+  EXPECT_EQ(keeper.start(-1).outcome, rt::StepOutcome::kSkipped);
+  EXPECT_FALSE(keeper.running());
+}
+
+TEST(ReserveCpuForLoop, ThreadsCreatedAfterwardsStayOffTheLoopsCpu) {
+  std::thread scratch([] {  // the reservation stays with this thread and its children
+    const cpu_set_t allowed = affinityOf(pthread_self());
+    const int cpu = firstCpuOf(allowed);
+    const rt::StepReport report = rt::reserveCpuForLoop(cpu);
+    if (CPU_COUNT(&allowed) < 2) {
+      EXPECT_EQ(report.outcome, rt::StepOutcome::kFailed);
+      EXPECT_NE(report.message.find("the only CPU"), std::string::npos) << report.message;
+      return;
+    }
+    ASSERT_EQ(report.outcome, rt::StepOutcome::kSucceeded) << report.message;
+    cpu_set_t child;
+    CPU_ZERO(&child);
+    std::thread([&] { child = affinityOf(pthread_self()); }).join();
+    EXPECT_FALSE(CPU_ISSET(static_cast<std::size_t>(cpu), &child));
+    EXPECT_EQ(CPU_COUNT(&child), CPU_COUNT(&allowed) - 1);
+    // The loop thread may still pin itself there (the keeper does the same).
+    EXPECT_EQ(rt::pinToCpu(cpu).outcome, rt::StepOutcome::kSucceeded);
+  });
+  scratch.join();
+}
+
+TEST(ReserveCpuForLoop, ACpuTheProcessCannotUseIsRefusedAndNoCpuIsSkipped) {
+  std::thread scratch([] {
+    const cpu_set_t before = affinityOf(pthread_self());
+    const rt::StepReport report = rt::reserveCpuForLoop(1023);
+    EXPECT_EQ(report.outcome, rt::StepOutcome::kFailed);
+    EXPECT_NE(report.message.find("not among the"), std::string::npos) << report.message;
+    const cpu_set_t after = affinityOf(pthread_self());
+    EXPECT_TRUE(CPU_EQUAL(&before, &after));  // a refusal changes nothing
+    EXPECT_EQ(rt::reserveCpuForLoop(-1).outcome, rt::StepOutcome::kSkipped);
+  });
+  scratch.join();
+}
