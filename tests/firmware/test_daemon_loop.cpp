@@ -335,9 +335,14 @@ std::string describeLog(const sv::TransitionLog& log) {
 
 // The --sim stack as runDaemon builds it (configure time: allocates, may throw), booted on
 // simulated time, with the tick's guards around chunks of ticks (run()).
+// How the markers reach the tick: polled from the receiver in the tick (virtual-time sessions)
+// or handed over by the real-time daemon's receive thread (MocapThread; its turn is others()).
+enum class MocapPath { Polled, Feed };
+
 class SimStack {
  public:
-  explicit SimStack(Motion partnerMotion, const std::string& demonstrations = "")
+  explicit SimStack(Motion partnerMotion, const std::string& demonstrations = "",
+                    MocapPath path = MocapPath::Polled)
       : config_(loadDaemonConfig(test::source("config/mimeticd.yaml"))),
         robot_(test::defaultRobot()),
         can_(hal::bus::loadCanConfig(config_.can, &robot_)),
@@ -383,6 +388,8 @@ class SimStack {
                     x_->blackBox,
                     &x_->telemetryMirror,
                     demonstrations.empty() ? nullptr : &x_->toRecorder};
+    if (path == MocapPath::Feed) parts.mocapFeed = &x_->mocapFrames;
+    feed_ = path == MocapPath::Feed;
     loop_ = std::make_unique<FirmwareLoop>(parts, loopOptionsOf(config_));
     world_ = std::make_unique<MeasuredWorld>(*sim_, share_);
     loop_->setPrimitivesReady(true);
@@ -410,6 +417,7 @@ class SimStack {
   /// off), the damping design every 50 ms, the recorder.
   void others(int chunk, bool mocap = true) {
     if (mocap) sent_ += partner_->send(clock_->nowNs(), *sim_) ? 1 : 0;
+    if (feed_ && mocap_->poll() > 0) x_->mocapFrames.publish(mocap_->latest());  // MocapThread
     const int designEvery = std::max(1, static_cast<int>(config_.damping.periodMs / 10.0));
     if (chunk % designEvery == 0) damping_->designOnce();
     if (recorder_) recorder_->drain();
@@ -542,12 +550,15 @@ class SimStack {
   std::unique_ptr<rt::VirtualClock> clock_;
   std::unique_ptr<SyntheticPartner> partner_;
   std::uint64_t ticks_ = 0, allocations_ = 0, locks_ = 0, sent_ = 0;
+  bool feed_ = false;
   LockCounts lockKinds_;
   std::string firstOwn_;  // the first chunk where the firmware itself allocated or locked
 };
 
-TEST(FirmwareLoopTick, AllocatesNothingAndTakesNoLockThroughAnInteraction) {
-  SimStack stack(Motion::RightHandHighFive);
+class FirmwareLoopTickWith : public ::testing::TestWithParam<MocapPath> {};
+
+TEST_P(FirmwareLoopTickWith, AllocatesNothingAndTakesNoLockThroughAnInteraction) {
+  SimStack stack(Motion::RightHandHighFive, "", GetParam());
   FirmwareLoop& loop = stack.loop();
   const int label = interaction::motionLabel(Motion::RightHandHighFive);
   ASSERT_GT(label, 0);
@@ -618,6 +629,13 @@ TEST(FirmwareLoopTick, AllocatesNothingAndTakesNoLockThroughAnInteraction) {
   }
   EXPECT_EQ(loop.supervisor().state(), sv::State::Interaction) << transitions;
 }
+
+INSTANTIATE_TEST_SUITE_P(MocapPaths, FirmwareLoopTickWith,
+                         ::testing::Values(MocapPath::Polled, MocapPath::Feed),
+                         [](const ::testing::TestParamInfo<MocapPath>& p) {
+                           return p.param == MocapPath::Polled ? "MarkersPolledInTheTick"
+                                                               : "MarkersFromTheReceiveThread";
+                         });
 
 // A partner chaining interactions without returning home (sec. 6.4's short-cuts): the decision
 // for the next interaction comes while the robot still performs its answer to the last. It is

@@ -13,6 +13,7 @@
 #include "mimetic/firmware/build_info.hpp"
 #include "mimetic/firmware/daemon/daemon_shell.hpp"
 #include "mimetic/firmware/daemon/damping_worker.hpp"
+#include "mimetic/firmware/daemon/mocap_thread.hpp"
 #include "mimetic/firmware/daemon/session.hpp"
 #include "mimetic/firmware/daemon/simulation.hpp"
 #include "mimetic/firmware/daemon/symbolic_layer.hpp"
@@ -90,7 +91,9 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
   auto* telemetry = &x->telemetry;
   auto* blackBox = &x->blackBox;
   auto* telemetryMirror = &x->telemetryMirror;
-  const LoopParts parts = loopParts(*models, io, &mocap, *x);
+  LoopParts parts = loopParts(*models, io, &mocap, *x);
+  parts.mocapFeed = &x->mocapFrames;  // the receive thread's frames: the tick makes no recv
+  MocapThread mocapThread(mocap, x->mocapFrames);
   FirmwareLoop loop(parts, loopOptionsOf(config));
   loop.setPrimitivesReady(true);
   loop.setWorld(sim.get());
@@ -147,6 +150,7 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
     while (shellRunning.load()) shellServer->serviceOnce(50);
   });
 
+  mocapThread.start();
   damping.start();
   symbolic.start();
   recorder.start();
@@ -198,6 +202,7 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
   thread.join();
   keeper.stop();
   if (partner) partner->stop();
+  mocapThread.stop();
   symbolic.stop();
   damping.stop();
   recorder.stop();  // saves a demonstration still being recorded

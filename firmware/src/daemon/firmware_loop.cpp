@@ -136,16 +136,29 @@ void FirmwareLoop::readInputs(std::int64_t now) noexcept {
   readMocap(now);
 }
 
-void FirmwareLoop::readMocap(std::int64_t now) noexcept {
-  if (parts_.mocap == nullptr) return;
+const hal::MocapFrame* FirmwareLoop::takeMocapFrame() noexcept {
+  if (parts_.mocapFeed != nullptr) {
+    std::uint64_t seq = mocapFeedSeq_;
+    const hal::MocapFrame* f = parts_.mocapFeed->latest(seq);
+    if (f == nullptr || seq == mocapFeedSeq_) return nullptr;
+    mocapFeedSeq_ = seq;
+    return f;
+  }
+  if (parts_.mocap == nullptr) return nullptr;
   const std::uint64_t before = parts_.mocap->stats().accepted;
   parts_.mocap->poll();
-  if (parts_.mocap->stats().accepted == before) return;
+  if (parts_.mocap->stats().accepted == before) return nullptr;
+  return &parts_.mocap->latest();
+}
+
+void FirmwareLoop::readMocap(std::int64_t now) noexcept {
+  const hal::MocapFrame* next = takeMocapFrame();
+  if (next == nullptr) return;
   previousFrame_ = frame_;
   havePrevious_ = haveFrame_;
   previousPos_ = markerPos_;
   previousVisible_ = markerVisible_;
-  frame_ = parts_.mocap->latest();
+  frame_ = *next;
   haveFrame_ = true;
   frameReceivedNs_ = now;
   ++framesSeen_;

@@ -4,6 +4,7 @@ target_sources(mimetic_firmware PRIVATE
   src/daemon/firmware_loop_modes.cpp
   src/daemon/damping_worker.cpp
   src/daemon/symbolic_layer.cpp
+  src/daemon/mocap_thread.cpp
   src/daemon/simulation.cpp
   src/daemon/partner_arm_reach.cpp
   src/daemon/plant_process_world.cpp

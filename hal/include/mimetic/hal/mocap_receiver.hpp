@@ -48,6 +48,8 @@ class MocapReceiver {
   const MocapFrame& latest() const noexcept { return latest_; }
   const MocapReceiverStats& stats() const noexcept { return stats_; }
   std::uint16_t port() const noexcept { return socket_.port(); }
+  /// The socket's descriptor: poll() reports it readable when a datagram waits.
+  int pollHandle() const noexcept { return socket_.nativeHandle(); }
 
  private:
   bool allowed(const sockaddr_in& from) const noexcept;

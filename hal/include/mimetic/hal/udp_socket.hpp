@@ -28,6 +28,8 @@ class UdpSocket {
   UdpSocket& operator=(const UdpSocket&) = delete;
 
   std::uint16_t port() const noexcept;
+  /// The descriptor, for poll() by a thread that waits for datagrams (-1 when closed).
+  int nativeHandle() const noexcept { return fd_; }
 
   /// Receives one datagram if any is waiting. Returns its full length (which may exceed
   /// buffer.size(): the datagram was truncated) or 0 with ec = would_block when none waits.

@@ -101,7 +101,9 @@ struct LoopParts {
   const mocap::MarkerSet& markers;
   const PrimitiveReferences& references;
   hal::RobotIo& io;
-  hal::MocapReceiver* mocap = nullptr;  ///< none: no live markers
+  /// Polled in the tick (virtual time: frames in lock-step); none: no live markers, unless
+  /// mocapFeed (below) brings them.
+  hal::MocapReceiver* mocap = nullptr;
   MocapRing& toSymbolic;
   rt::LatestValue<Decision>& decisions;
   rt::LatestValue<DampingRequest>& dampingRequests;
@@ -111,6 +113,9 @@ struct LoopParts {
   LoopBlackBox& blackBox;
   rt::LatestValue<Telemetry>* telemetryMirror = nullptr;  ///< a second reader (the session)
   RecorderRing* toRecorder = nullptr;  ///< Teaching's demonstrations; none: `record` is refused
+  /// The real-time daemon's mocap receive thread hands frames over here (mocap_thread.hpp);
+  /// when set, `mocap` is not polled.
+  rt::LatestValue<hal::MocapFrame>* mocapFeed = nullptr;
 };
 
 /// The simulated world's turn inside a tick (--sim): after the firmware's sends, before the next
@@ -184,6 +189,9 @@ class FirmwareLoop final : public rt::TickHandler {
  private:
   void readInputs(std::int64_t now) noexcept;
   void readMocap(std::int64_t now) noexcept;
+  /// The newest frame not taken yet, from the feed or the polled receiver (valid until the
+  /// next call); null when none came.
+  const hal::MocapFrame* takeMocapFrame() noexcept;
   void checkMonitors(const rt::TickTiming& timing, std::int64_t now) noexcept;
   void handleRequests(std::uint64_t tick) noexcept;
   void onStateEntry(supervisor::State s, std::int64_t now) noexcept;
@@ -256,6 +264,7 @@ class FirmwareLoop final : public rt::TickHandler {
 
   // Mocap.
   hal::MocapFrame frame_{}, previousFrame_{};
+  std::uint64_t mocapFeedSeq_ = 0;  // the feed's last frame taken
   bool haveFrame_ = false, havePrevious_ = false;
   std::int64_t frameReceivedNs_ = 0;
   std::uint64_t framesSeen_ = 0;

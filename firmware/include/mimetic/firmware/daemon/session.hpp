@@ -46,7 +46,8 @@ struct Exchanges {
   rt::LatestValue<Telemetry> telemetry;        ///< the shell's reader
   rt::LatestValue<Telemetry> telemetryMirror;  ///< the session's reader
   LoopBlackBox blackBox;
-  RecorderRing toRecorder;  ///< Teaching's demonstrations
+  RecorderRing toRecorder;                       ///< Teaching's demonstrations
+  rt::LatestValue<hal::MocapFrame> mocapFrames;  ///< the mocap thread's (real time only)
 };
 
 /// The loop's view of them.
