@@ -15,6 +15,7 @@ target_sources(mimetic_hal PRIVATE
   src/can/can_error.cpp
   src/can/can_channel.cpp
   src/can/socketcan_channel.cpp
+  src/can/frame_queue.cpp
   src/can/inprocess_bus.cpp
 )
 # CANopen / CiA 402 / ATI NETCANOEM codecs and the bus planning (issue 7). The bus file is

@@ -156,6 +156,7 @@ mimetic_add_test(test_hal unit
   hal/test_mocap_stream.cpp
   hal/test_mocap_receiver.cpp
   hal/test_can_channel.cpp
+  hal/test_frame_queue.cpp
   hal/test_csp_bus.cpp
 )
 target_link_libraries(test_hal PRIVATE mimetic::hal)

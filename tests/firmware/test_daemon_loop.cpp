@@ -11,8 +11,8 @@
 //
 // What the tick runs on behalf of the simulator -- the plant's turn (SimulatedRobot::step) and
 // the in-process CAN bus under RobotIo's channels, both standing in for hardware and SocketCAN --
-// is measured apart and printed; the assertion is on the firmware's own share. (Today the
-// simulator allocates in Plant::sensorIndex and locks the in-process bus's std::mutex per frame.)
+// is measured apart and printed, so a failure says whose it is; neither the firmware nor the
+// simulator may allocate or lock (the bus's receive queues are lock-free: FrameQueue).
 //
 // First, the lock detector itself is proven to see a lock (and nothing without one).
 
@@ -509,6 +509,10 @@ class SimStack {
     EXPECT_EQ(allocations_ - simAllocations, 0U) << "allocations by the firmware in its tick\n"
                                                  << firstOwn_;
     EXPECT_EQ(locks_ - simLocks, 0U) << "lock calls by the firmware in its tick\n" << firstOwn_;
+    // The simulator's share too: with it the --sim tick is the robot's, lock for lock.
+    EXPECT_EQ(share_.busLocks, 0U) << "the in-process bus locked";
+    EXPECT_EQ(share_.worldLocks, 0U) << "the simulated world locked";
+    EXPECT_EQ(simAllocations, 0U) << "the simulator allocated in the tick";
   }
 
   static constexpr std::uint64_t kChunkTicks = 5;  // 10 ms: the stream's 100 Hz

@@ -33,16 +33,11 @@ void InProcessBus::detach(InProcessChannel* endpoint) noexcept {
 }
 
 std::size_t InProcessBus::inject(const CanFrame& frame) noexcept {
-  return deliver(nullptr, frame);
+  return deliver(nullptr, frame, monotonicNs());
 }
 
-std::size_t InProcessBus::deliver(const InProcessChannel* from, const CanFrame& frame) noexcept {
-  const std::lock_guard lock(mutex_);
-  return deliverLocked(from, frame, monotonicNs());
-}
-
-std::size_t InProcessBus::deliverLocked(const InProcessChannel* from, const CanFrame& frame,
-                                        std::uint64_t stampNs) noexcept {
+std::size_t InProcessBus::deliver(const InProcessChannel* from, const CanFrame& frame,
+                                  std::uint64_t stampNs) noexcept {
   CanFrame stamped = frame;
   stamped.timestampNs = stampNs;
   std::size_t delivered = 0;
@@ -52,13 +47,20 @@ std::size_t InProcessBus::deliverLocked(const InProcessChannel* from, const CanF
   return delivered;
 }
 
-InProcessChannel::InProcessChannel(InProcessBus& bus, InProcessEndpointConfig config)
-    : bus_(bus), config_(std::move(config)) {
-  if (config_.queueCapacity == 0) {
-    throw std::invalid_argument("in-process CAN endpoint '" + config_.name +
+namespace {
+
+std::size_t checkedCapacity(const InProcessEndpointConfig& config) {
+  if (config.queueCapacity == 0) {
+    throw std::invalid_argument("in-process CAN endpoint '" + config.name +
                                 "': queueCapacity must be at least 1");
   }
-  ring_.resize(config_.queueCapacity);
+  return config.queueCapacity;
+}
+
+}  // namespace
+
+InProcessChannel::InProcessChannel(InProcessBus& bus, InProcessEndpointConfig config)
+    : bus_(bus), config_(std::move(config)), queue_(checkedCapacity(config_)) {
   bus_.attach(this);
 }
 
@@ -67,13 +69,11 @@ InProcessChannel::~InProcessChannel() {
 }
 
 std::uint64_t InProcessChannel::overflowCount() const noexcept {
-  const std::lock_guard lock(bus_.mutex_);
-  return overflow_;
+  return overflow_.load(std::memory_order_relaxed);
 }
 
 std::size_t InProcessChannel::pending() const noexcept {
-  const std::lock_guard lock(bus_.mutex_);
-  return count_;
+  return queue_.size();
 }
 
 bool InProcessChannel::accept(const CanFrame& frame, bool own) noexcept {
@@ -84,12 +84,10 @@ bool InProcessChannel::accept(const CanFrame& frame, bool own) noexcept {
     if (frame.fd && !config_.fd) return false;  // a classic controller sees an FD frame as noise
     if (!passesAny(config_.filters, frame)) return false;
   }
-  if (count_ == ring_.size()) {
-    ++overflow_;
+  if (!queue_.push(frame)) {
+    overflow_.fetch_add(1, std::memory_order_relaxed);
     return false;
   }
-  ring_[(head_ + count_) % ring_.size()] = frame;
-  ++count_;
   return true;
 }
 
@@ -99,15 +97,14 @@ bool InProcessChannel::doSend(const CanFrame& frame, std::error_code& ec) noexce
 
 std::size_t InProcessChannel::doSendBatch(std::span<const CanFrame> frames,
                                           std::error_code& ec) noexcept {
-  // One lock and one time stamp for the batch (a master's cycle of frames), not one per frame.
+  // One time stamp for the batch (a master's cycle of frames), not one per frame.
   ec.clear();
   const std::uint64_t stampNs = monotonicNs();
-  const std::lock_guard lock(bus_.mutex_);
   std::size_t n = 0;
   for (; n < frames.size(); ++n) {
     ec = validateForSend(frames[n], config_.fd);
     if (ec) break;
-    bus_.deliverLocked(this, frames[n], stampNs);
+    bus_.deliver(this, frames[n], stampNs);
   }
   return n;
 }
@@ -115,13 +112,8 @@ std::size_t InProcessChannel::doSendBatch(std::span<const CanFrame> frames,
 std::size_t InProcessChannel::doReceiveBatch(std::span<CanFrame> frames,
                                              std::error_code& ec) noexcept {
   ec.clear();
-  const std::lock_guard lock(bus_.mutex_);
   std::size_t n = 0;
-  for (; n < frames.size() && count_ > 0; ++n) {
-    frames[n] = ring_[head_];
-    head_ = (head_ + 1) % ring_.size();
-    --count_;
-  }
+  while (n < frames.size() && queue_.pop(frames[n])) ++n;
   return n;
 }
 

@@ -5,9 +5,8 @@
 // in-process buses, stepped inside the loop's tick after the firmware's sends (WorldStep), with
 // the partner's palms as the contact bodies the wrist sensors feel. Its base stands where its
 // legs put it, the soles where they stood (StandingBase): the balancer turns and lowers it. The
-// in-process buses take a mutex per frame (never contended: both ends run on the loop thread); that
-// is the simulator's transport, on the robot the HAL's SocketCAN path takes no lock. test_fw_loop
-// measures the firmware's share of the tick apart from the simulator's.
+// in-process buses are lock-free (hal/can/frame_queue.hpp), so the simulated tick takes no lock
+// anywhere, as the HAL's SocketCAN path on the robot; test_fw_loop checks both shares.
 //
 // SimulatedPartner (its own thread, real time): a synthetic person (learning/mocap) facing the
 // robot who starts interactions in random order -- the high ten, the high fives, and the

@@ -1,10 +1,13 @@
 #pragma once
-// An in-process CAN bus for unit tests only: endpoints (channels) attach to a bus, and every
-// frame one sends is delivered to the others (and, if asked, to itself), through the same
-// filters the kernel applies. Each endpoint has a fixed-capacity receive queue; a frame that
-// does not fit is dropped and counted, as a full socket buffer drops frames. Thread-safe (one
-// mutex per bus: fine for tests, not for the robot's real-time path).
+// An in-process CAN bus for tests and the simulated robot (mimeticd --sim): endpoints (channels)
+// attach to a bus, and every frame one sends is delivered to the others (and, if asked, to
+// itself), through the same filters the kernel applies. Each endpoint has a fixed-capacity
+// receive queue; a frame that does not fit is dropped and counted, as a full socket buffer
+// drops frames. Sending and receiving are lock-free and allocation-free (FrameQueue), from any
+// threads; attaching and detaching (constructing and destroying channels) take a mutex and must
+// not overlap I/O on the bus.
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <mutex>
@@ -14,6 +17,7 @@
 #include <vector>
 
 #include "mimetic/hal/can/can_channel.hpp"
+#include "mimetic/hal/can/frame_queue.hpp"
 
 namespace mimetic::hal::can {
 
@@ -45,13 +49,11 @@ class InProcessBus {
   friend class InProcessChannel;
   void attach(InProcessChannel* endpoint);
   void detach(InProcessChannel* endpoint) noexcept;
-  std::size_t deliver(const InProcessChannel* from, const CanFrame& frame) noexcept;
-  /// deliver() with the mutex held by the caller.
-  std::size_t deliverLocked(const InProcessChannel* from, const CanFrame& frame,
-                            std::uint64_t stampNs) noexcept;
+  std::size_t deliver(const InProcessChannel* from, const CanFrame& frame,
+                      std::uint64_t stampNs) noexcept;
 
   std::string name_;
-  mutable std::mutex mutex_;
+  mutable std::mutex mutex_;  // attach / detach only
   std::vector<InProcessChannel*> endpoints_;
 };
 
@@ -74,15 +76,13 @@ class InProcessChannel final : public CanChannel {
   bool doReceive(CanFrame& frame, std::error_code& ec) noexcept override;
   std::size_t doSendBatch(std::span<const CanFrame> frames, std::error_code& ec) noexcept override;
   std::size_t doReceiveBatch(std::span<CanFrame> frames, std::error_code& ec) noexcept override;
-  /// Called with the bus mutex held.
+  /// Queues `frame` if this endpoint's filters pass it (any sender's thread).
   bool accept(const CanFrame& frame, bool own) noexcept;
 
   InProcessBus& bus_;
   InProcessEndpointConfig config_;
-  std::vector<CanFrame> ring_;
-  std::size_t head_ = 0;
-  std::size_t count_ = 0;
-  std::uint64_t overflow_ = 0;
+  FrameQueue queue_;
+  std::atomic<std::uint64_t> overflow_{0};
 };
 
 }  // namespace mimetic::hal::can
