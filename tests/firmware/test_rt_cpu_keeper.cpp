@@ -6,6 +6,7 @@
 #include <pthread.h>
 #include <sched.h>
 
+#include <chrono>
 #include <string>
 #include <thread>
 
@@ -57,6 +58,32 @@ TEST(CpuKeeper, SpinsOnlyOnItsCpuAtIdlePriorityUntilStopped) {
   const std::uint64_t spins = keeper.spins();
   std::this_thread::yield();
   EXPECT_EQ(keeper.spins(), spins);  // joined: nothing counts any more
+}
+
+// A normal thread on the keeper's CPU takes it (SCHED_IDLE yields to it): the keeper counts
+// that as time taken from the loop's CPU, since no loop ticked.
+TEST(CpuKeeper, CountsTheTimeAnotherThreadTakesFromItsCpu) {
+  const int cpu = firstCpuOf(affinityOf(pthread_self()));
+  ASSERT_GE(cpu, 0);
+  rt::CpuKeeper keeper;
+  ASSERT_EQ(keeper.start(cpu).outcome, rt::StepOutcome::kSucceeded);
+  while (keeper.spins() == 0) std::this_thread::yield();
+  std::thread busy([cpu] {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(static_cast<std::size_t>(cpu), &set);
+    ASSERT_EQ(pthread_setaffinity_np(pthread_self(), sizeof set, &set), 0);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
+    while (std::chrono::steady_clock::now() < until) {
+    }
+  });
+  busy.join();
+  keeper.stop();
+  const rt::StolenTime& stolen = keeper.stolenWhileSleeping();
+  EXPECT_GE(stolen.over50us, 1U);
+  EXPECT_GE(stolen.over20us, stolen.over50us);
+  EXPECT_GT(stolen.longestNs, 50'000);
+  EXPECT_GT(stolen.seconds, 0.0);
 }
 
 TEST(CpuKeeper, ACpuTheProcessCannotUseIsRefusedWithTheReason) {

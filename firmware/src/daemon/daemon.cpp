@@ -156,10 +156,14 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
   recorder.start();
   const rt::SetupReport threadReport = thread.start();
   if (!threadReport.allSucceeded()) say("loop thread: %s", threadReport.describe().c_str());
+  // Keeping the CPU awake is for latency, not a guarantee the loop needs: a refusal only warns,
+  // whatever loop.setup_failure says.
   rt::CpuKeeper keeper;
+  bool keptAwake = false;
   if (rtSetup.keepCpuAwake) {
-    const rt::StepReport kept = keeper.start(rtSetup.cpu);
+    const rt::StepReport kept = keeper.start(rtSetup.cpu, &thread);
     if (kept.outcome == rt::StepOutcome::kFailed) say("warning: %s", kept.message.c_str());
+    keptAwake = kept.outcome == rt::StepOutcome::kSucceeded;
   }
   std::unique_ptr<SimulatedPartner> partner;
 
@@ -223,6 +227,7 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
                        run.durationS,
                        run.verbose,
                        run.outDir};
+  if (keptAwake) record.stolen = &keeper.stolenWhileSleeping();
   const SessionReport r = reportSession(record);
   if (report != nullptr) *report = r;
   return 0;

@@ -357,6 +357,19 @@ SessionReport reportSession(const SessionRecord& s) {
        << "  compute: " << r.loopCompute << "\n"
        << "  firmware compute (without the simulated world): "
        << rt::formatSummary(s.loop.firmwareCompute()) << "\n";
+  if (s.stolen != nullptr && s.stolen->seconds > 0.0) {
+    // The same interruptions land in ticks too and lengthen the compute above.
+    const double per = 1.0 / s.stolen->seconds;
+    char line[256];
+    std::snprintf(
+        line, sizeof line,
+        "  the loop's CPU taken while the loop slept (by the kernel or the host, seen by "
+        "the CPU keeper): %.0f gaps over 20 us per s, %.1f over 50 us per s, longest %.0f us\n",
+        static_cast<double>(s.stolen->over20us) * per,
+        static_cast<double>(s.stolen->over50us) * per,
+        static_cast<double>(s.stolen->longestNs) * 1e-3);
+    text << line;
+  }
   std::printf("%s", text.str().c_str());
   if (!s.outDir.empty()) {
     fs::create_directories(s.outDir);

@@ -1,5 +1,7 @@
 #include "mimetic/firmware/rt/cpu_keeper.hpp"
 
+#include <time.h>
+
 #include <sched.h>
 
 #include <cerrno>
@@ -7,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
+
+#include "mimetic/firmware/rt/periodic_thread.hpp"
 
 namespace mimetic::firmware::rt {
 
@@ -22,13 +26,21 @@ inline void cpuRelax() noexcept {
 #endif
 }
 
+std::int64_t monotonicNs() noexcept {  // the vDSO: no system call
+  timespec ts{};
+  ::clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+constexpr std::int64_t kGap20Ns = 20'000, kGap50Ns = 50'000;
+
 }  // namespace
 
 CpuKeeper::~CpuKeeper() {
   stop();
 }
 
-StepReport CpuKeeper::start(int cpu) {
+StepReport CpuKeeper::start(int cpu, const PeriodicThread* loop) {
   if (running_) throw std::logic_error("CpuKeeper::start: already running");
   const std::string what = "CPU " + std::to_string(cpu) + " kept awake (SCHED_IDLE spinner)";
   if (cpu < 0) {
@@ -48,6 +60,8 @@ StepReport CpuKeeper::start(int cpu) {
   if (rc == 0) rc = pthread_attr_setstacksize(&attr, 64 * 1024);
   stop_.store(false, std::memory_order_relaxed);
   spins_.store(0, std::memory_order_relaxed);
+  loop_ = loop;
+  stolen_ = {};
   if (rc == 0) rc = pthread_create(&thread_, &attr, &CpuKeeper::spin, this);
   pthread_attr_destroy(&attr);
   if (rc == EINVAL) return refuse(rc, " (no such CPU among those this process may use)");
@@ -74,11 +88,29 @@ void CpuKeeper::stop() noexcept {
 
 void* CpuKeeper::spin(void* self) noexcept {
   auto& keeper = *static_cast<CpuKeeper*>(self);
+  StolenTime& stolen = keeper.stolen_;
+  const PeriodicThread* loop = keeper.loop_;
   std::uint64_t n = 0;
+  const std::int64_t start = monotonicNs();
+  std::int64_t last = start;
+  std::uint64_t ticks = loop != nullptr ? loop->ticksCompleted() : 0;
   while (!keeper.stop_.load(std::memory_order_relaxed)) {
     cpuRelax();
     keeper.spins_.store(++n, std::memory_order_relaxed);  // a plain store: no locked add
+    const std::int64_t now = monotonicNs();
+    // The loop preempts the spinner for every tick and stores its tick count before it
+    // sleeps again: a gap across which the count stayed had no tick in it.
+    const std::uint64_t ticksNow = loop != nullptr ? loop->ticksCompleted() : 0;
+    const std::int64_t gap = now - last;
+    if (gap > kGap20Ns && ticksNow == ticks) {
+      ++stolen.over20us;
+      if (gap > kGap50Ns) ++stolen.over50us;
+      if (gap > stolen.longestNs) stolen.longestNs = gap;
+    }
+    ticks = ticksNow;
+    last = now;
   }
+  stolen.seconds = static_cast<double>(last - start) * 1e-9;
   return nullptr;
 }
 

@@ -15,6 +15,7 @@
 #include "mimetic/firmware/daemon/firmware_loop.hpp"
 #include "mimetic/firmware/daemon/simulation.hpp"
 #include "mimetic/firmware/daemon/symbolic_layer.hpp"
+#include "mimetic/firmware/rt/cpu_keeper.hpp"
 #include "mimetic/firmware/rt/rt_setup.hpp"
 #include "mimetic/learning/interaction/active_involvement.hpp"
 
@@ -77,6 +78,9 @@ struct SessionRecord {
   double durationS = 0.0;
   bool verbose = false;
   std::string outDir;  ///< summary.txt, interactions.csv, session.csv, session.png; "" none
+  /// What the platform took from the loop's CPU while the loop slept (the CPU keeper's view);
+  /// null when no keeper ran.
+  const rt::StolenTime* stolen = nullptr;
 };
 
 /// Scores the session (the partner's interactions against the robot's answers), prints the

@@ -12,6 +12,10 @@
 //
 // SCHED_IDLE takes only what nothing else wants: the SCHED_FIFO loop preempts the spinner at
 // once, and any normal thread on that CPU gets it as if the spinner were not there.
+//
+// Spinning, it also sees what the platform takes from the loop's CPU: a gap in its spinning
+// with no tick of the loop inside was the host's or the kernel's (stolenWhileSleeping()). The
+// session reports them beside the loop's compute, which the same interruptions lengthen.
 
 #include <pthread.h>
 
@@ -22,6 +26,15 @@
 
 namespace mimetic::firmware::rt {
 
+class PeriodicThread;
+
+/// Gaps in the keeper's spinning with no loop tick inside: the CPU was taken by something else.
+struct StolenTime {
+  std::uint64_t over20us = 0, over50us = 0;
+  std::int64_t longestNs = 0;
+  double seconds = 0.0;  ///< how long the keeper watched
+};
+
 class CpuKeeper {
  public:
   CpuKeeper() = default;
@@ -29,10 +42,11 @@ class CpuKeeper {
   CpuKeeper(const CpuKeeper&) = delete;
   CpuKeeper& operator=(const CpuKeeper&) = delete;
 
-  /// Starts the spinner on `cpu` (SCHED_IDLE, pinned). Skipped for cpu < 0; fails (with the
-  /// reason, no thread) when the CPU cannot be used or the thread cannot be created. Throws
-  /// std::logic_error if already running. Not real-time safe.
-  StepReport start(int cpu);
+  /// Starts the spinner on `cpu` (SCHED_IDLE, pinned), watching `loop`'s ticks (none: every
+  /// gap counts as stolen). Skipped for cpu < 0; fails (with the reason, no thread) when the
+  /// CPU cannot be used or the thread cannot be created. Throws std::logic_error if already
+  /// running. Not real-time safe.
+  StepReport start(int cpu, const PeriodicThread* loop = nullptr);
   /// Ends the spinner and joins it (no-op when none).
   void stop() noexcept;
   bool running() const noexcept { return running_; }
@@ -40,11 +54,15 @@ class CpuKeeper {
   pthread_t nativeHandle() const noexcept { return thread_; }
   /// Spins done so far (a spinner that is starved does not count up).
   std::uint64_t spins() const noexcept { return spins_.load(std::memory_order_relaxed); }
+  /// What the platform took from the CPU while the loop slept. Read after stop().
+  const StolenTime& stolenWhileSleeping() const noexcept { return stolen_; }
 
  private:
   static void* spin(void* self) noexcept;
 
   pthread_t thread_{};
+  const PeriodicThread* loop_ = nullptr;
+  StolenTime stolen_;  // written by the spinner, read after the join
   bool running_ = false;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> spins_{0};
