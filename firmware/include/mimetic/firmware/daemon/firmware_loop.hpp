@@ -1,8 +1,7 @@
 #pragma once
 // The 2 ms tick of mimeticd (issue 9): read the drives and wrist sensors (RobotIo) and the
-// newest mocap frame (in-loop, non-blocking: MocapReceiver::poll is one recvmmsg-free
-// recvfrom per pending datagram; a separate receive thread would only add a hand-over and its
-// latency to a 10 ms stream), check the markers (the software safety layer) and every monitor,
+// newest mocap frame (from the real-time daemon's receive thread, mocap_thread.hpp: the tick
+// makes no system call for it; virtual-time sessions poll the receiver here), check the markers (the software safety layer) and every monitor,
 // step the supervisor, run the controller its state commands -- homing, hold, or the
 // interaction: the decided primitive's marker targets with the hand springs, the F/T external
 // torques and the joint impedance (control/contact_motion.hpp); or, in Imitation and Teaching,
