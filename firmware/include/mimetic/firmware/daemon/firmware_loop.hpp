@@ -1,15 +1,15 @@
 #pragma once
 // The 2 ms tick of mimeticd (issue 9): read the drives and wrist sensors (RobotIo) and the
 // newest mocap frame (from the real-time daemon's receive thread, mocap_thread.hpp: the tick
-// makes no system call for it; virtual-time sessions poll the receiver here), check the markers (the software safety layer) and every monitor,
-// step the supervisor, run the controller its state commands -- homing, hold, or the
-// interaction: the decided primitive's marker targets with the hand springs, the F/T external
-// torques and the joint impedance (control/contact_motion.hpp); or, in Imitation and Teaching,
-// the person's live markers mapped onto the robot (sec. 3, calibrated on the mode's first usable
-// frame); or SafeStop's compliant hold -- and send the joint targets. The soft impedance
-// (q_c yields to the wrists' forces) is on where the supervisor commands it (Interaction,
-// Teaching, the stops); Imitation follows the markers stiffly. In Teaching, while the operator
-// records, every accepted mocap frame also goes to the demonstration recorder
+// makes no system call for it; virtual-time sessions poll the receiver here), check the markers
+// (the software safety layer) and every monitor, step the supervisor, run the controller its state
+// commands -- homing, hold, or the interaction: the decided primitive's marker targets with the
+// hand springs, the F/T external torques and the joint impedance (control/contact_motion.hpp); or,
+// in Imitation and Teaching, the person's live markers mapped onto the robot (sec. 3, calibrated on
+// the mode's first usable frame); or SafeStop's compliant hold -- and send the joint targets. The
+// soft impedance (q_c yields to the wrists' forces) is on where the supervisor commands it
+// (Interaction, Teaching, the stops); Imitation follows the markers stiffly. In Teaching, while the
+// operator records, every accepted mocap frame also goes to the demonstration recorder
 // (demonstration_recorder.hpp). The damping matrix comes from the 50 ms thread, the decisions from
 // the symbolic layer, the operator's requests from the shell, all through lock-free buffers
 // (messages.hpp).
