@@ -56,14 +56,25 @@ hal::MocapFrame waitFor(rt::LatestValue<hal::MocapFrame>& frames, std::uint32_t 
   return f;
 }
 
-TEST(MocapThread, HandsTheAcceptedFramesToTheLoopAndNothingElse) {
-  hal::MocapReceiverConfig mc;
-  mc.bindAddress = "127.0.0.1";
-  mc.port = 0;
-  hal::MocapReceiver receiver(mc);
+// A receiver on 127.0.0.1 (any free port) and its thread, started, handing frames to `frames`.
+struct Rig {
+  Rig() : receiver(config()), thread(receiver, frames) { thread.start(); }
+  static hal::MocapReceiverConfig config() {
+    hal::MocapReceiverConfig mc;
+    mc.bindAddress = "127.0.0.1";
+    mc.port = 0;
+    return mc;
+  }
+  hal::MocapReceiver receiver;
   rt::LatestValue<hal::MocapFrame> frames;
-  MocapThread thread(receiver, frames);
-  thread.start();
+  MocapThread thread;
+};
+
+TEST(MocapThread, HandsTheAcceptedFramesToTheLoopAndNothingElse) {
+  Rig rig;
+  hal::MocapReceiver& receiver = rig.receiver;
+  rt::LatestValue<hal::MocapFrame>& frames = rig.frames;
+  MocapThread& thread = rig.thread;
   Sender sender(receiver.port());
 
   sender.frame(1);
@@ -89,13 +100,9 @@ TEST(MocapThread, HandsTheAcceptedFramesToTheLoopAndNothingElse) {
 }
 
 TEST(MocapThread, StopsWithoutAnyTraffic) {
-  hal::MocapReceiverConfig mc;
-  mc.bindAddress = "127.0.0.1";
-  mc.port = 0;
-  hal::MocapReceiver receiver(mc);
-  rt::LatestValue<hal::MocapFrame> frames;
-  MocapThread thread(receiver, frames);
-  thread.start();
+  Rig rig;
+  rt::LatestValue<hal::MocapFrame>& frames = rig.frames;
+  MocapThread& thread = rig.thread;
   thread.stop();  // within one 50 ms wait
   EXPECT_EQ(thread.framesPublished(), 0U);
   hal::MocapFrame f;

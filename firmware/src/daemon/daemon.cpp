@@ -159,11 +159,9 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
   // Keeping the CPU awake is for latency, not a guarantee the loop needs: a refusal only warns,
   // whatever loop.setup_failure says.
   rt::CpuKeeper keeper;
-  bool keptAwake = false;
   if (rtSetup.keepCpuAwake) {
     const rt::StepReport kept = keeper.start(rtSetup.cpu, &thread);
     if (kept.outcome == rt::StepOutcome::kFailed) say("warning: %s", kept.message.c_str());
-    keptAwake = kept.outcome == rt::StepOutcome::kSucceeded;
   }
   std::unique_ptr<SimulatedPartner> partner;
 
@@ -227,7 +225,7 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
                        run.durationS,
                        run.verbose,
                        run.outDir};
-  if (keptAwake) record.stolen = &keeper.stolenWhileSleeping();
+  record.stolen = &keeper.stolenWhileSleeping();  // watched for 0 s (not reported) if it never ran
   const SessionReport r = reportSession(record);
   if (report != nullptr) *report = r;
   return 0;

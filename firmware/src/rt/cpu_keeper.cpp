@@ -1,7 +1,5 @@
 #include "mimetic/firmware/rt/cpu_keeper.hpp"
 
-#include <time.h>
-
 #include <sched.h>
 
 #include <cerrno>
@@ -11,6 +9,7 @@
 #include <system_error>
 
 #include "mimetic/firmware/rt/periodic_thread.hpp"
+#include "mimetic/firmware/rt/tick_clock.hpp"
 
 namespace mimetic::firmware::rt {
 
@@ -24,12 +23,6 @@ inline void cpuRelax() noexcept {
 #elif defined(__aarch64__) || defined(__arm__)
   asm volatile("yield");
 #endif
-}
-
-std::int64_t monotonicNs() noexcept {  // the vDSO: no system call
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
 constexpr std::int64_t kGap20Ns = 20'000, kGap50Ns = 50'000;
@@ -91,13 +84,14 @@ void* CpuKeeper::spin(void* self) noexcept {
   StolenTime& stolen = keeper.stolen_;
   const PeriodicThread* loop = keeper.loop_;
   std::uint64_t n = 0;
-  const std::int64_t start = monotonicNs();
+  MonotonicClock clock;  // the vDSO: no system call
+  const std::int64_t start = clock.nowNs();
   std::int64_t last = start;
   std::uint64_t ticks = loop != nullptr ? loop->ticksCompleted() : 0;
   while (!keeper.stop_.load(std::memory_order_relaxed)) {
     cpuRelax();
     keeper.spins_.store(++n, std::memory_order_relaxed);  // a plain store: no locked add
-    const std::int64_t now = monotonicNs();
+    const std::int64_t now = clock.nowNs();
     // The loop preempts the spinner for every tick and stores its tick count before it
     // sleeps again: a gap across which the count stayed had no tick in it.
     const std::uint64_t ticksNow = loop != nullptr ? loop->ticksCompleted() : 0;

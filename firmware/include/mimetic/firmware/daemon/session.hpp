@@ -79,7 +79,7 @@ struct SessionRecord {
   bool verbose = false;
   std::string outDir;  ///< summary.txt, interactions.csv, session.csv, session.png; "" none
   /// What the platform took from the loop's CPU while the loop slept (the CPU keeper's view);
-  /// null when no keeper ran.
+  /// not reported when null or when no keeper ran (watched for 0 s).
   const rt::StolenTime* stolen = nullptr;
 };
 
