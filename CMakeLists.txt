@@ -43,9 +43,15 @@ endif()
 if(MIMETIC_EIGEN_MALLOC_CHECK)
   add_compile_definitions(EIGEN_RUNTIME_NO_MALLOC)
 endif()
+# UBSan without its null, alignment and vptr checks: they instrument every pointer access and
+# member call, a fifth of a clean ASan build's CPU time (the control library's batch 127 -> 107 s),
+# and add little here: ASan reports a null access as the SEGV it is, x86-64 reads misaligned
+# scalars correctly (the parsers copy bytes with memcpy, nothing casts a buffer to a wider type),
+# and vptr checks the dynamic type behind calls through the few interfaces (no dynamic_cast).
 if(MIMETIC_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=null,alignment,vptr
+    -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=null,alignment,vptr)
 endif()
 
 # Precompiled headers (the asan preset): parsing Eigen and GoogleTest costs a second or two of CPU

@@ -54,8 +54,9 @@ set(MIMETIC_TEST_SHARDS 0 CACHE STRING "0: a ctest test per gtest test; N: each 
 # suites in WHOLE_SUITES: each of those runs as one ctest test (one process), so the trained models
 # its tests share (function-local statics) are trained once rather than once per test (under ASan
 # a training takes about 20 s). SLOW_SUITES run whole too and are also labelled `slow`: the long
-# statistical runs (recognition tables, real clips through the whole controller) whose code the
-# shorter tests exercise; the ASan pass of tools/test-all.sh leaves them out.
+# statistical runs (recognition tables, real clips through the whole controller, the interaction
+# experiment's full-size trainings) whose code the shorter tests exercise; the ASan pass of
+# tools/test-all.sh leaves them out (under ASan, ActiveInvolvement took 266 s, MotionLayer 162 s).
 function(mimetic_add_test name label)
   cmake_parse_arguments(PARSE_ARGV 2 arg "" "" "WHOLE_SUITES;SLOW_SUITES")
   add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
@@ -194,7 +195,7 @@ mimetic_add_test(test_interaction unit
   learning/test_rest_detector.cpp
   learning/test_return_detector.cpp
   learning/test_active_involvement.cpp
-  WHOLE_SUITES MotionLayer ActiveInvolvement
+  SLOW_SUITES MotionLayer ActiveInvolvement
 )
 target_link_libraries(test_interaction PRIVATE mimetic::learning)
 set_target_properties(test_interaction PROPERTIES UNITY_BUILD OFF)  # a helper clash in each file

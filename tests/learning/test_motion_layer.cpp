@@ -332,5 +332,38 @@ TEST(MotionLayer, BadOptionsAreRefused) {
   EXPECT_THROW(OnlineMotionRecognizer(library(), OnlineMotionOptions{0}), std::invalid_argument);
 }
 
+// A library of two primitives from three people each, with few states and iterations: the
+// training, calibration, online recognition and files of the suites above at a size the
+// sanitizer pass can afford (tools/test-all.sh leaves MotionLayer, label slow, to the dev build).
+TEST(SmallMotionLibrary, TrainsRecognizesItsMotionsAndRoundTrips) {
+  MotionLibraryOptions o;
+  o.motions = {Motion::HighTen, Motion::LowTenAnswer};
+  o.exemplars = 3;
+  o.calibrationExemplars = 1;
+  o.states = 10;
+  o.maxIterations = 10;
+  const MotionPrimitiveLibrary small = MotionPrimitiveLibrary::train(o);
+  ASSERT_EQ(small.size(), 2);
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "mimetic_test_small_motion_library";
+  std::filesystem::remove_all(dir);
+  small.save(dir.string());
+  const MotionPrimitiveLibrary back = MotionPrimitiveLibrary::load(dir.string());
+  std::filesystem::remove_all(dir);
+  for (int m = 0; m < small.size(); ++m) {
+    const Motion motion = small.motions()[static_cast<std::size_t>(m)];
+    const hmm::Sequence s = small.observations(mocap::extractFeatures(
+        mocap::synthesize(mocap::randomSubject(motion, kFirstTestSeed + 7), markerSet()),
+        markerSet()));
+    OnlineMotionRecognizer r(small), fromFile(back);
+    int last = -1;
+    for (int t = 0; t < s.frames(); ++t) {
+      last = r.update(s, t).label;
+      ASSERT_EQ(fromFile.update(s, t).label, last) << "frame " << t;
+    }
+    EXPECT_EQ(last, small.labels()[static_cast<std::size_t>(m)]) << mocap::motionName(motion);
+  }
+}
+
 }  // namespace
 }  // namespace mimetic::interaction
