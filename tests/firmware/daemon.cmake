@@ -1,6 +1,6 @@
 # The firmware daemon mimeticd (firmware/src/daemon): its configuration (schema mimetic-daemon/1).
 mimetic_add_test(test_fw_daemon unit test_daemon_config.cpp test_demonstration_recorder.cpp
-  test_partner_arm_reach.cpp test_mocap_thread.cpp)
+  test_partner_arm_reach.cpp test_mocap_thread.cpp test_world_thread.cpp)
 target_link_libraries(test_fw_daemon PRIVATE mimetic::firmware)
 # mimeticd --sim end to end: a 30 s session in real time with the shell read through its pty.
 # Label `integration`: a real-time run of the whole daemon; tools/test-all.sh runs it in the dev

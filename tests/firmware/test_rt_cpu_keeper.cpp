@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "mimetic/firmware/rt/cpu_keeper.hpp"
+#include "mimetic/firmware/rt/periodic_thread.hpp"
 #include "mimetic/firmware/rt/rt_setup.hpp"
 
 namespace rt = mimetic::firmware::rt;
@@ -84,6 +85,45 @@ TEST(CpuKeeper, CountsTheTimeAnotherThreadTakesFromItsCpu) {
   EXPECT_GE(stolen.over20us, stolen.over50us);
   EXPECT_GT(stolen.longestNs, 50'000);
   EXPECT_GT(stolen.seconds, 0.0);
+}
+
+// A periodic thread that shares the CPU by design (--sim's world thread) is watched like the
+// loop: the time its ticks take is not counted as taken. One tick of 50 ms at SCHED_FIFO, which
+// the keeper cannot interrupt, would otherwise be a 50 ms gap.
+namespace {
+class BusyTick final : public rt::TickHandler {
+ public:
+  rt::TickVerdict tick(const rt::TickTiming&) noexcept override {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
+    while (std::chrono::steady_clock::now() < until) {
+    }
+    return rt::TickVerdict::kStop;
+  }
+};
+}  // namespace
+
+TEST(CpuKeeper, TheTicksOfAWatchedNeighbourAreNotTakenTime) {
+  const int cpu = firstCpuOf(affinityOf(pthread_self()));
+  ASSERT_GE(cpu, 0);
+  BusyTick busy;
+  rt::RtSetup setup;
+  setup.periodNs = 1'000'000;
+  setup.fifoPriority = 1;
+  setup.cpu = cpu;
+  setup.onFailure = rt::SetupFailurePolicy::kFatal;
+  rt::PeriodicThread neighbour(busy, setup);
+  rt::CpuKeeper keeper;
+  ASSERT_EQ(keeper.start(cpu, nullptr, &neighbour).outcome, rt::StepOutcome::kSucceeded);
+  while (keeper.spins() == 0) std::this_thread::yield();
+  const rt::SetupReport report = neighbour.start();
+  if (report.fatal()) {
+    keeper.stop();
+    GTEST_SKIP() << "SCHED_FIFO refused here: " << report.describe();
+  }
+  neighbour.join();
+  keeper.stop();
+  ASSERT_EQ(neighbour.ticksCompleted(), 1U);
+  EXPECT_LT(keeper.stolenWhileSleeping().longestNs, 40'000'000);  // the tick was not counted
 }
 
 TEST(CpuKeeper, ACpuTheProcessCannotUseIsRefusedWithTheReason) {

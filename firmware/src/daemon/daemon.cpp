@@ -17,6 +17,7 @@
 #include "mimetic/firmware/daemon/session.hpp"
 #include "mimetic/firmware/daemon/simulation.hpp"
 #include "mimetic/firmware/daemon/symbolic_layer.hpp"
+#include "mimetic/firmware/daemon/world_thread.hpp"
 #include "mimetic/firmware/rt/atomic_file.hpp"
 #include "mimetic/firmware/rt/cpu_keeper.hpp"
 #include "mimetic/firmware/rt/tick_clock.hpp"
@@ -96,7 +97,6 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
   MocapThread mocapThread(mocap, x->mocapFrames);
   FirmwareLoop loop(parts, loopOptionsOf(config));
   loop.setPrimitivesReady(true);
-  loop.setWorld(sim.get());
   loop.bootDone(true);
 
   DampingWorker damping(loop.markerController(), *dampingRequests, *dampingResults,
@@ -156,11 +156,21 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
   recorder.start();
   const rt::SetupReport threadReport = thread.start();
   if (!threadReport.allSucceeded()) say("loop thread: %s", threadReport.describe().c_str());
+  // The simulated drives and sensors step in a thread of their own, half a period after the
+  // loop on its CPU (world_thread.hpp): the tick's compute is the firmware's, as on the robot.
+  std::unique_ptr<WorldThread> world;
+  if (sim) {
+    world = std::make_unique<WorldThread>(*sim, worldSetupFor(rtSetup));
+    std::this_thread::sleep_for(std::chrono::nanoseconds(rtSetup.periodNs / 2));
+    const rt::SetupReport worldReport = world->start();
+    if (!worldReport.allSucceeded()) say("world thread: %s", worldReport.describe().c_str());
+  }
   // Keeping the CPU awake is for latency, not a guarantee the loop needs: a refusal only warns,
   // whatever loop.setup_failure says.
   rt::CpuKeeper keeper;
   if (rtSetup.keepCpuAwake) {
-    const rt::StepReport kept = keeper.start(rtSetup.cpu, &thread);
+    const rt::StepReport kept =
+        keeper.start(rtSetup.cpu, &thread, world ? &world->periodic() : nullptr);
     if (kept.outcome == rt::StepOutcome::kFailed) say("warning: %s", kept.message.c_str());
   }
   std::unique_ptr<SimulatedPartner> partner;
@@ -202,6 +212,7 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
   // ---- stop: the loop first (it commands the drives), then the others ----
   thread.requestStop();
   thread.join();
+  if (world) world->stop();
   keeper.stop();
   if (partner) partner->stop();
   mocapThread.stop();
@@ -226,6 +237,7 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
                        run.verbose,
                        run.outDir};
   record.stolen = &keeper.stolenWhileSleeping();  // watched for 0 s (not reported) if it never ran
+  if (world) record.world = &world->stats();
   const SessionReport r = reportSession(record);
   if (report != nullptr) *report = r;
   return 0;

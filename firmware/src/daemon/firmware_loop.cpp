@@ -32,6 +32,22 @@ std::uint8_t bodyOf(const std::string& id) {
 
 }  // namespace
 
+const char* toString(TickPhase phase) noexcept {
+  switch (phase) {
+    case TickPhase::kInputs:
+      return "inputs";
+    case TickPhase::kSupervision:
+      return "supervision";
+    case TickPhase::kControl:
+      return "control";
+    case TickPhase::kSend:
+      return "send";
+    case TickPhase::kPublish:
+      return "publish";
+  }
+  return "?";
+}
+
 FirmwareLoop::FirmwareLoop(const LoopParts& parts, const LoopOptions& options)
     : parts_(parts), options_(options), contact_(parts.robot, options.contact), kin_(parts.robot) {
   const RobotModel& robot = parts.robot;
@@ -422,7 +438,9 @@ void FirmwareLoop::runController(std::int64_t now) noexcept {
     const double q = cmd.drivesEnabled ? qTarget_[c] : qMeasured_[c];
     driveTargets_[d] = std::clamp(q, j.lower + kTargetMarginRad, j.upper - kTargetMarginRad);
   }
+  markPhase(TickPhase::kControl);
   parts_.io.send(driveTargets_, static_cast<std::uint64_t>(now));
+  markPhase(TickPhase::kSend);
 }
 
 void FirmwareLoop::exchangeDamping(std::uint64_t tick) noexcept {
@@ -455,6 +473,10 @@ void FirmwareLoop::exchangeDamping(std::uint64_t tick) noexcept {
       }
     }
   }
+}
+
+void FirmwareLoop::markPhase(TickPhase phase) noexcept {
+  phases_.mark(static_cast<std::size_t>(phase), rt::MonotonicClock{}.nowNs());
 }
 
 void FirmwareLoop::publish(const rt::TickTiming& timing, std::int64_t now) noexcept {
@@ -509,10 +531,12 @@ void FirmwareLoop::publish(const rt::TickTiming& timing, std::int64_t now) noexc
 
 rt::TickVerdict FirmwareLoop::tick(const rt::TickTiming& timing) noexcept {
   const std::int64_t computeStart = rt::MonotonicClock{}.nowNs();  // vDSO: no system call
+  phases_.begin(computeStart);
   const std::int64_t now = timing.wakeNs;
   telemetry_.nowNs = now;
   if (dampingAtNs_ == 0) dampingAtNs_ = now;  // the configure-time D is fresh at the start
   readInputs(now);
+  markPhase(TickPhase::kInputs);
   checkMonitors(timing, now);
   handleRequests(timing.index);
   if (supervisor_.state() == State::Configuring && parts_.io.allEnabled()) {
@@ -531,10 +555,13 @@ rt::TickVerdict FirmwareLoop::tick(const rt::TickTiming& timing) noexcept {
       static_cast<double>(now - dampingAtNs_) * 1e-6 > options_.monitors.staleDampingLimitMs) {
     ++staleDampingTicks_;
   }
-  runController(now);
+  markPhase(TickPhase::kSupervision);
+  runController(now);  // marks kControl and kSend
   flushRecorder();
   publish(timing, now);
-  firmwareCompute_.record(rt::MonotonicClock{}.nowNs() - computeStart);
+  const std::int64_t computeEnd = rt::MonotonicClock{}.nowNs();
+  phases_.mark(static_cast<std::size_t>(TickPhase::kPublish), computeEnd);
+  firmwareCompute_.record(computeEnd - computeStart);
   if (world_ != nullptr) world_->step(now);
   return rt::TickVerdict::kContinue;
 }

@@ -356,7 +356,20 @@ SessionReport reportSession(const SessionRecord& s) {
        << "  wake-up latency: " << r.loopLatency << "\n"
        << "  compute: " << r.loopCompute << "\n"
        << "  firmware compute (without the simulated world): "
-       << rt::formatSummary(s.loop.firmwareCompute()) << "\n";
+       << rt::formatSummary(s.loop.firmwareCompute()) << "\n"
+       << "  by phase, mean / longest:";
+  for (std::size_t p = 0; p < kTickPhases; ++p) {
+    char phase[96];
+    std::snprintf(phase, sizeof phase, "%s %s %.1f / %.0f us", p == 0 ? "" : ",",
+                  toString(static_cast<TickPhase>(p)), s.loop.phases().meanNs(p) * 1e-3,
+                  static_cast<double>(s.loop.phases().maxNs(p)) * 1e-3);
+    text << phase;
+  }
+  text << "\n";
+  if (s.world != nullptr) {
+    text << "  the simulated world's step (its own thread, between the loop's ticks): "
+         << rt::formatSummary(s.world->compute) << "\n";
+  }
   if (s.stolen != nullptr && s.stolen->seconds > 0.0) {
     // The same interruptions land in ticks too and lengthen the compute above.
     const double per = 1.0 / s.stolen->seconds;

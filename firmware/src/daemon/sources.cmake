@@ -6,6 +6,7 @@ target_sources(mimetic_firmware PRIVATE
   src/daemon/symbolic_layer.cpp
   src/daemon/mocap_thread.cpp
   src/daemon/simulation.cpp
+  src/daemon/world_thread.cpp
   src/daemon/partner_arm_reach.cpp
   src/daemon/plant_process_world.cpp
   src/daemon/daemon_shell.cpp

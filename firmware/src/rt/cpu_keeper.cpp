@@ -33,7 +33,7 @@ CpuKeeper::~CpuKeeper() {
   stop();
 }
 
-StepReport CpuKeeper::start(int cpu, const PeriodicThread* loop) {
+StepReport CpuKeeper::start(int cpu, const PeriodicThread* loop, const PeriodicThread* neighbour) {
   if (running_) throw std::logic_error("CpuKeeper::start: already running");
   const std::string what = "CPU " + std::to_string(cpu) + " kept awake (SCHED_IDLE spinner)";
   if (cpu < 0) {
@@ -54,6 +54,7 @@ StepReport CpuKeeper::start(int cpu, const PeriodicThread* loop) {
   stop_.store(false, std::memory_order_relaxed);
   spins_.store(0, std::memory_order_relaxed);
   loop_ = loop;
+  neighbour_ = neighbour;
   stolen_ = {};
   if (rc == 0) rc = pthread_create(&thread_, &attr, &CpuKeeper::spin, this);
   pthread_attr_destroy(&attr);
@@ -83,18 +84,24 @@ void* CpuKeeper::spin(void* self) noexcept {
   auto& keeper = *static_cast<CpuKeeper*>(self);
   StolenTime& stolen = keeper.stolen_;
   const PeriodicThread* loop = keeper.loop_;
+  const PeriodicThread* neighbour = keeper.neighbour_;
+  // The ticks of both: one that ran in a gap changes the sum.
+  const auto ticksOf = [loop, neighbour]() noexcept {
+    return (loop != nullptr ? loop->ticksCompleted() : 0) +
+           (neighbour != nullptr ? neighbour->ticksCompleted() : 0);
+  };
   std::uint64_t n = 0;
   MonotonicClock clock;  // the vDSO: no system call
   const std::int64_t start = clock.nowNs();
   std::int64_t last = start;
-  std::uint64_t ticks = loop != nullptr ? loop->ticksCompleted() : 0;
+  std::uint64_t ticks = ticksOf();
   while (!keeper.stop_.load(std::memory_order_relaxed)) {
     cpuRelax();
     keeper.spins_.store(++n, std::memory_order_relaxed);  // a plain store: no locked add
     const std::int64_t now = clock.nowNs();
-    // The loop preempts the spinner for every tick and stores its tick count before it
-    // sleeps again: a gap across which the count stayed had no tick in it.
-    const std::uint64_t ticksNow = loop != nullptr ? loop->ticksCompleted() : 0;
+    // The loop (and the neighbour) preempt the spinner for every tick and store their tick
+    // count before they sleep again: a gap across which the count stayed had no tick in it.
+    const std::uint64_t ticksNow = ticksOf();
     const std::int64_t gap = now - last;
     if (gap > kGap20Ns && ticksNow == ticks) {
       ++stolen.over20us;

@@ -41,6 +41,7 @@
 #include "mimetic/firmware/rt/latency_histogram.hpp"
 #include "mimetic/firmware/rt/latest_value.hpp"
 #include "mimetic/firmware/rt/periodic_thread.hpp"
+#include "mimetic/firmware/rt/phase_profile.hpp"
 #include "mimetic/firmware/rt/spsc_ring.hpp"
 #include "mimetic/firmware/supervisor/marker_plausibility.hpp"
 #include "mimetic/firmware/supervisor/monitors.hpp"
@@ -117,8 +118,9 @@ struct LoopParts {
   rt::LatestValue<hal::MocapFrame>* mocapFeed = nullptr;
 };
 
-/// The simulated world's turn inside a tick (--sim): after the firmware's sends, before the next
-/// tick's receive. Real-time safe.
+/// The simulated world's step (--sim): inside the tick after the firmware's sends (virtual time,
+/// setWorld) or every period in a thread of its own (real time, world_thread.hpp).
+/// Real-time safe.
 class WorldStep {
  public:
   virtual ~WorldStep() = default;
@@ -134,6 +136,18 @@ struct BalanceStats {
   double initialCogErrorM = 0.0;  ///< largest COG offset of a posture balancing began from [m]
   double maxCogErrorM = 0.0;  ///< largest horizontal COG distance from its target after 0.2 s [m]
 };
+
+/// The phases of the firmware's tick, in order (FirmwareLoop::phases()).
+enum class TickPhase : std::uint8_t {
+  kInputs,       ///< drive feedback and F/T from the buses, the newest mocap frame, safety layer
+  kSupervision,  ///< monitors, operator requests, state entries, the damping exchange
+  kControl,      ///< the state's controller (homing, interaction, imitation, hold), balancing
+  kSend,         ///< targets and SYNC to the drives
+  kPublish,      ///< the recorder, telemetry and the black box
+};
+inline constexpr std::size_t kTickPhases = 5;
+/// e.g. "inputs". Static storage.
+const char* toString(TickPhase phase) noexcept;
 
 /// One performed primitive, for the session summary (written by the loop; read after join()).
 struct PerformedPrimitive {
@@ -184,6 +198,8 @@ class FirmwareLoop final : public rt::TickHandler {
   /// The firmware's own compute per tick: from the tick's start to its last send (monotonic
   /// clock), without the simulated world's step; measured in virtual time too.
   const rt::LatencyHistogram& firmwareCompute() const noexcept { return firmwareCompute_; }
+  /// The same time by phase (TickPhase): mean and longest of each.
+  const rt::PhaseProfile<kTickPhases>& phases() const noexcept { return phases_; }
 
  private:
   void readInputs(std::int64_t now) noexcept;
@@ -211,6 +227,8 @@ class FirmwareLoop final : public rt::TickHandler {
   void planHoming(const Eigen::VectorXd& from, std::int64_t now) noexcept;
   void exchangeDamping(std::uint64_t tick) noexcept;
   void publish(const rt::TickTiming& timing, std::int64_t now) noexcept;
+  /// `phase` of this tick ended now (phases_).
+  void markPhase(TickPhase phase) noexcept;
   supervisor::Guards guards() const noexcept;
   void handle(const supervisor::Event& e, std::uint64_t tick) noexcept;
 
@@ -249,6 +267,7 @@ class FirmwareLoop final : public rt::TickHandler {
   Eigen::VectorXd qBalanced_;  // the balancer's whole-body configuration (legs integrated)
   BalanceStats balanceStats_;
   rt::LatencyHistogram firmwareCompute_;
+  rt::PhaseProfile<kTickPhases> phases_;
   ContactInputs contactIn_;
   int playing_ = -1;
   std::int64_t playStartNs_ = 0;

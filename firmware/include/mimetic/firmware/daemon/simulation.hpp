@@ -2,7 +2,8 @@
 // mimeticd --sim: the firmware drives a simulated robot and meets a simulated partner.
 //
 // SimulatedRobot: the robot's CAN devices (tools/plant: CiA 402 drives, ATI F/T sensors) on
-// in-process buses, stepped inside the loop's tick after the firmware's sends (WorldStep), with
+// in-process buses, stepped every period (WorldStep: in a thread of its own in real time,
+// world_thread.hpp; inside the loop's tick after the firmware's sends in virtual time), with
 // the partner's palms as the contact bodies the wrist sensors feel. Its base stands where its
 // legs put it, the soles where they stood (StandingBase): the balancer turns and lowers it. The
 // in-process buses are lock-free (hal/can/frame_queue.hpp), so the simulated tick takes no lock

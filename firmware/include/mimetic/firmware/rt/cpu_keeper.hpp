@@ -42,11 +42,13 @@ class CpuKeeper {
   CpuKeeper(const CpuKeeper&) = delete;
   CpuKeeper& operator=(const CpuKeeper&) = delete;
 
-  /// Starts the spinner on `cpu` (SCHED_IDLE, pinned), watching `loop`'s ticks (none: every
-  /// gap counts as stolen). Skipped for cpu < 0; fails (with the reason, no thread) when the
-  /// CPU cannot be used or the thread cannot be created. Throws std::logic_error if already
-  /// running. Not real-time safe.
-  StepReport start(int cpu, const PeriodicThread* loop = nullptr);
+  /// Starts the spinner on `cpu` (SCHED_IDLE, pinned), watching `loop`'s ticks and those of
+  /// `neighbour`, a periodic thread that shares the CPU by design (--sim's world thread); a
+  /// gap with no tick of either counts as stolen (none watched: every gap). Skipped for
+  /// cpu < 0; fails (with the reason, no thread) when the CPU cannot be used or the thread
+  /// cannot be created. Throws std::logic_error if already running. Not real-time safe.
+  StepReport start(int cpu, const PeriodicThread* loop = nullptr,
+                   const PeriodicThread* neighbour = nullptr);
   /// Ends the spinner and joins it (no-op when none).
   void stop() noexcept;
   bool running() const noexcept { return running_; }
@@ -62,6 +64,7 @@ class CpuKeeper {
 
   pthread_t thread_{};
   const PeriodicThread* loop_ = nullptr;
+  const PeriodicThread* neighbour_ = nullptr;
   StolenTime stolen_;  // written by the spinner, read after the join
   bool running_ = false;
   std::atomic<bool> stop_{false};
