@@ -87,7 +87,8 @@ run_tests asan -L hil
 
 # Three labels run in the dev build only: `integration` (whole-daemon sessions: under ASan a
 # session takes minutes, and the tick's memory and locking are checked by test_fw_loop there),
-# `slow` (long statistical runs whose code the shorter tests exercise) and `package` (dpkg and
+# `slow` (long statistical runs and full-size trainings whose code the shorter tests exercise:
+# under ASan the interaction experiment's trainings alone took 7 minutes) and `package` (dpkg and
 # systemd on the package, nothing for a sanitizer to see).
 background tidy tools/tidy-changed.sh build/dev  # not its target: no CMake configure check
 # mimeticd's HIL session (label hil-long: 30 s simulated, about 5 minutes of one core in
