@@ -632,6 +632,13 @@ TEST_P(FirmwareLoopTickWith, AllocatesNothingAndTakesNoLockThroughAnInteraction)
     EXPECT_FALSE(entered(log, s)) << sv::toString(s) << "\n" << transitions;
   }
   EXPECT_EQ(loop.supervisor().state(), sv::State::Interaction) << transitions;
+  // Every tick's time, whole and by phase; the control phase (the primitive) did work.
+  const std::uint64_t ticks = loop.firmwareCompute().count();
+  EXPECT_GT(ticks, 0U);
+  for (std::size_t p = 0; p < kTickPhases; ++p) {
+    EXPECT_EQ(loop.phases().count(p), ticks) << toString(static_cast<TickPhase>(p));
+  }
+  EXPECT_GT(loop.phases().maxNs(static_cast<std::size_t>(TickPhase::kControl)), 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(MocapPaths, FirmwareLoopTickWith,
