@@ -7,6 +7,7 @@
 #include "kdl_compare.hpp"
 #include "kdl_oracle.hpp"
 #include "mimetic/control/kinematics.hpp"
+#include "mimetic/control/standing_base.hpp"
 #include "mimetic/loader/robot_loader.hpp"
 #include "robots.hpp"
 
@@ -46,6 +47,21 @@ void BM_Mimetic_ForwardKinematicsOnly(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Mimetic_ForwardKinematicsOnly);
+
+// The legs' odometry the loop runs every tick of a primitive: FK of the chains to the soles
+// and palms, then the base from both soles (eq.-free: sec. 3.2's standing robot).
+void BM_StandingBase_Update(benchmark::State& state) {
+  const RobotModel& m = defaultRobot();
+  const Eigen::VectorXd stance = Eigen::VectorXd::Zero(m.nq());
+  StandingBase standing(m, stance);
+  std::mt19937 rng(1);
+  const Eigen::VectorXd q = test::randomConfiguration(m, rng);
+  for (auto _ : state) {
+    standing.update(q);
+    benchmark::DoNotOptimize(standing.pose().p.data());
+  }
+}
+BENCHMARK(BM_StandingBase_Update);
 
 // KDL has no tree COG Jacobian; the marker work alone (tree FK + tree Jacobian per marker
 // link, reference point moved to the marker) is what it costs to replace ours.

@@ -126,6 +126,42 @@ TEST(CpuKeeper, TheTicksOfAWatchedNeighbourAreNotTakenTime) {
   EXPECT_LT(keeper.stolenWhileSleeping().longestNs, 40'000'000);  // the tick was not counted
 }
 
+// The bookkeeping alone, spin by spin, in nanoseconds.
+TEST(TakenTimeCounter, AGapWithNoTickEndingInsideCountsAsTaken) {
+  rt::TakenTimeCounter c;
+  c.start(0, 0);
+  c.onSpin(0, 100, 0);
+  c.onSpin(0, 30'100, 0);  // 30 us, no tick: taken
+  c.onSpin(0, 30'200, 0);
+  c.onSpin(0, 90'200, 0);  // 60 us: taken, over 50 us too
+  const rt::StolenTime r = c.result();
+  EXPECT_EQ(r.over20us, 2u);
+  EXPECT_EQ(r.over50us, 1u);
+  EXPECT_EQ(r.longestNs, 60'000);
+  EXPECT_DOUBLE_EQ(r.seconds, 90'200e-9);
+}
+
+TEST(TakenTimeCounter, ATickThatPreemptedBetweenTheClockAndTheCountReadIsNotTaken) {
+  // The spin at 100 ns read the clock, then the loop preempted it for a 30 us tick, so its
+  // count read after the clock already holds that tick. The gap to the next spin contains
+  // the tick: not taken. (Comparing only counts read after the clock, it was.)
+  rt::TakenTimeCounter c;
+  c.start(0, 0);
+  c.onSpin(0, 100, 1);
+  c.onSpin(1, 30'100, 1);
+  EXPECT_EQ(c.result().over20us, 0u);
+  c.onSpin(1, 60'100, 1);  // the next 30 us gap has no tick: taken
+  EXPECT_EQ(c.result().over20us, 1u);
+}
+
+TEST(TakenTimeCounter, ATickBetweenTheCountReadAndTheClockIsNotTakenEither) {
+  rt::TakenTimeCounter c;
+  c.start(0, 0);
+  c.onSpin(0, 100, 0);
+  c.onSpin(0, 30'100, 1);  // the tick ended after the count read before this clock read
+  EXPECT_EQ(c.result().over20us, 0u);
+}
+
 TEST(CpuKeeper, ACpuTheProcessCannotUseIsRefusedWithTheReason) {
   rt::CpuKeeper keeper;
   const rt::StepReport report = keeper.start(1023);

@@ -29,6 +29,36 @@ constexpr std::int64_t kGap20Ns = 20'000, kGap50Ns = 50'000;
 
 }  // namespace
 
+void TakenTimeCounter::start(std::uint64_t ticks, std::int64_t nowNs) noexcept {
+  counted_ = {};
+  startNs_ = lastNs_ = nowNs;
+  ticksBeforeLast_ = ticks;
+}
+
+void TakenTimeCounter::onSpin(std::uint64_t ticksBefore, std::int64_t nowNs,
+                              std::uint64_t ticksAfter) noexcept {
+  // The loop (and the neighbour) preempt the spinner for every tick and store their tick
+  // count before they sleep again. A tick inside the gap (last, now] stored its count after
+  // the read before `last` and before the read after `now`: equal counts, no tick in it.
+  // (With the count read once per spin, after the clock, a tick that preempted the spinner
+  // between the two reads fell into the next gap as taken time: the keeper reported 750-1100
+  // gaps over 20 us a second in 60 s sessions; read this way, 53-88.)
+  const std::int64_t gap = nowNs - lastNs_;
+  if (gap > kGap20Ns && ticksAfter == ticksBeforeLast_) {
+    ++counted_.over20us;
+    if (gap > kGap50Ns) ++counted_.over50us;
+    if (gap > counted_.longestNs) counted_.longestNs = gap;
+  }
+  ticksBeforeLast_ = ticksBefore;
+  lastNs_ = nowNs;
+}
+
+StolenTime TakenTimeCounter::result() const noexcept {
+  StolenTime r = counted_;
+  r.seconds = static_cast<double>(lastNs_ - startNs_) * 1e-9;
+  return r;
+}
+
 CpuKeeper::~CpuKeeper() {
   stop();
 }
@@ -82,7 +112,6 @@ void CpuKeeper::stop() noexcept {
 
 void* CpuKeeper::spin(void* self) noexcept {
   auto& keeper = *static_cast<CpuKeeper*>(self);
-  StolenTime& stolen = keeper.stolen_;
   const PeriodicThread* loop = keeper.loop_;
   const PeriodicThread* neighbour = keeper.neighbour_;
   // The ticks of both: one that ran in a gap changes the sum.
@@ -92,26 +121,16 @@ void* CpuKeeper::spin(void* self) noexcept {
   };
   std::uint64_t n = 0;
   MonotonicClock clock;  // the vDSO: no system call
-  const std::int64_t start = clock.nowNs();
-  std::int64_t last = start;
-  std::uint64_t ticks = ticksOf();
+  TakenTimeCounter counter;
+  counter.start(ticksOf(), clock.nowNs());
   while (!keeper.stop_.load(std::memory_order_relaxed)) {
     cpuRelax();
     keeper.spins_.store(++n, std::memory_order_relaxed);  // a plain store: no locked add
+    const std::uint64_t ticksBefore = ticksOf();
     const std::int64_t now = clock.nowNs();
-    // The loop (and the neighbour) preempt the spinner for every tick and store their tick
-    // count before they sleep again: a gap across which the count stayed had no tick in it.
-    const std::uint64_t ticksNow = ticksOf();
-    const std::int64_t gap = now - last;
-    if (gap > kGap20Ns && ticksNow == ticks) {
-      ++stolen.over20us;
-      if (gap > kGap50Ns) ++stolen.over50us;
-      if (gap > stolen.longestNs) stolen.longestNs = gap;
-    }
-    ticks = ticksNow;
-    last = now;
+    counter.onSpin(ticksBefore, now, ticksOf());
   }
-  stolen.seconds = static_cast<double>(last - start) * 1e-9;
+  keeper.stolen_ = counter.result();
   return nullptr;
 }
 

@@ -35,6 +35,24 @@ struct StolenTime {
   double seconds = 0.0;  ///< how long the keeper watched
 };
 
+/// The keeper's bookkeeping, one spin at a time: a pure function of what each spin read, so
+/// that the ordering of the reads is testable without threads.
+class TakenTimeCounter {
+ public:
+  /// Watching starts at `nowNs` with the watched threads at `ticks` ticks.
+  void start(std::uint64_t ticks, std::int64_t nowNs) noexcept;
+  /// One spin: the watched threads' tick count read before the clock, the clock, the count
+  /// read after it. The gap since the last spin counts as taken when no tick ended inside it.
+  void onSpin(std::uint64_t ticksBefore, std::int64_t nowNs, std::uint64_t ticksAfter) noexcept;
+  /// What was counted, with `seconds` from start() to the last spin.
+  StolenTime result() const noexcept;
+
+ private:
+  StolenTime counted_;
+  std::int64_t startNs_ = 0, lastNs_ = 0;
+  std::uint64_t ticksBeforeLast_ = 0;
+};
+
 class CpuKeeper {
  public:
   CpuKeeper() = default;
