@@ -33,6 +33,6 @@ add_executable(bench_symbolic bench_symbolic.cpp)
 target_link_libraries(bench_symbolic PRIVATE mimetic::firmware benchmark::benchmark mimetic_warnings)
 target_compile_definitions(bench_symbolic PRIVATE MIMETIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The machine's floor under the loop's timings (issue 9): time taken from a spinning thread, the
-# price of a system call.
+# price of a system call, the compute of a fixed-work tick on the loop's machinery.
 add_executable(bench_machine bench_machine.cpp)
-target_link_libraries(bench_machine PRIVATE benchmark::benchmark mimetic_warnings)
+target_link_libraries(bench_machine PRIVATE mimetic::firmware benchmark::benchmark mimetic_warnings)

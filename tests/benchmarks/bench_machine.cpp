@@ -3,14 +3,22 @@
 // two readings longer than a few microseconds is time the CPU spent elsewhere (an interrupt, the
 // hypervisor, another task). A tick of T us is hit by a gap of at least G us with probability
 // about rate(G) * T: that share of ticks reads at least G us slower, whatever the code does.
-// Also the price of one system call, which the tick pays for every socket it reads or writes.
+// Also the price of one system call, which the tick pays for every socket it reads or writes,
+// and the compute histogram of a tick that does a fixed amount of work in registers on the
+// loop's own machinery: what the platform alone makes of a tick as long as the firmware's.
 #include <benchmark/benchmark.h>
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <string>
+#include <thread>
+#include <vector>
+
+#include "mimetic/firmware/rt/cpu_keeper.hpp"
+#include "mimetic/firmware/rt/periodic_thread.hpp"
 
 namespace {
 
@@ -62,6 +70,73 @@ void BM_ThreadCpuClock(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ThreadCpuClock);
+
+// Work that touches no memory: its time varies only by what the platform takes from the CPU.
+double spinWork(std::int64_t iterations) noexcept {
+  double x = 1.0;
+  for (std::int64_t i = 0; i < iterations; ++i) x = x * 1.0000001 + 0.5;
+  return x;
+}
+
+// The iterations that take `us` microseconds here (the median of 200 timings).
+std::int64_t iterationsFor(double us) {
+  constexpr std::int64_t kProbe = 100'000;
+  std::vector<std::int64_t> ns;
+  for (int k = 0; k < 200; ++k) {
+    const std::int64_t a = nowNs();
+    benchmark::DoNotOptimize(spinWork(kProbe));
+    ns.push_back(nowNs() - a);
+  }
+  std::nth_element(ns.begin(), ns.begin() + 100, ns.end());
+  return static_cast<std::int64_t>(us * 1e3 / static_cast<double>(ns[100]) * kProbe);
+}
+
+class FixedWorkTick final : public mimetic::firmware::rt::TickHandler {
+ public:
+  FixedWorkTick(std::int64_t iterations, std::uint64_t ticks)
+      : iterations_(iterations), left_(ticks) {}
+  mimetic::firmware::rt::TickVerdict tick(
+      const mimetic::firmware::rt::TickTiming&) noexcept override {
+    benchmark::DoNotOptimize(spinWork(iterations_));
+    return --left_ == 0 ? mimetic::firmware::rt::TickVerdict::kStop
+                        : mimetic::firmware::rt::TickVerdict::kContinue;
+  }
+
+ private:
+  std::int64_t iterations_;
+  std::uint64_t left_;
+};
+
+// 30 s of 2 ms ticks doing a fixed `range(0)` us of work, set up as mimeticd sets up its loop
+// (SCHED_FIFO 80 where permitted, pinned to CPU 1, the CPU keeper beside it): the compute
+// percentiles are the platform's floor for a tick of that length. 8 us is the firmware's
+// median tick, 18 us its median while performing a primitive.
+void BM_FixedWorkTick(benchmark::State& state) {
+  namespace rt = mimetic::firmware::rt;
+  const std::int64_t iterations = iterationsFor(static_cast<double>(state.range(0)));
+  constexpr std::uint64_t kTicks = 15'000;
+  rt::RtSetup setup;
+  setup.fifoPriority = 80;
+  setup.cpu = std::thread::hardware_concurrency() > 1 ? 1 : 0;
+  setup.lockMemory = false;  // the process's pages are the benchmark's, all touched already
+  setup.overrunFaultAfter = 1'000'000;
+  for (auto _ : state) {
+    FixedWorkTick work(iterations, kTicks);
+    rt::PeriodicThread loop(work, setup);
+    rt::CpuKeeper keeper;
+    loop.start();
+    keeper.start(setup.cpu, &loop);
+    loop.join();
+    keeper.stop();
+    const rt::LatencyHistogram& c = loop.stats().compute;
+    state.counters["p50_us"] = static_cast<double>(c.percentileUs(50));
+    state.counters["p99_us"] = static_cast<double>(c.percentileUs(99));
+    state.counters["p99.9_us"] = static_cast<double>(c.percentileUs(99.9));
+    state.counters["max_us"] = static_cast<double>(c.maxNs()) * 1e-3;
+    state.counters["over50us"] = static_cast<double>(c.countAboveUs(50));
+  }
+}
+BENCHMARK(BM_FixedWorkTick)->Arg(8)->Arg(18)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 
