@@ -459,13 +459,17 @@ void FirmwareLoop::exchangeDamping(std::uint64_t tick) noexcept {
   }
   r.zeta = options_.dampingRatio;
   if (tick % 5 == 0) parts_.dampingRequests.publish(r);  // 10 ms: the thread takes the newest
+  // The newest D in place, copied only when new: a slot holds kMaxControlDofs^2 doubles, and
+  // copying it out every tick (readLatest) took 13 k instructions a tick and flushed the
+  // tick's own data from the L1 cache.
   std::uint64_t seq = dampingSeq_;
-  if (parts_.dampingResults.readLatest(dampingResult_, seq) && seq != dampingSeq_) {
+  const DampingResult* result = parts_.dampingResults.latest(seq);
+  if (result != nullptr && seq != dampingSeq_) {
     dampingSeq_ = seq;
-    const int n = dampingResult_.n;
+    const int n = result->n;
     if (n == contact_.markerController().dofs()) {
-      damping_.D = Eigen::Map<const Eigen::MatrixXd>(dampingResult_.D.data(), n, n);
-      damping_.stamp = dampingResult_.stamp;
+      damping_.D = Eigen::Map<const Eigen::MatrixXd>(result->D.data(), n, n);
+      damping_.stamp = result->stamp;
       damping_.valid = true;
       if (contact_.markerController().setDamping(damping_)) {
         dampingAtNs_ = telemetry_.nowNs;

@@ -310,7 +310,6 @@ class FirmwareLoop final : public rt::TickHandler {
   std::int64_t dampingAtNs_ = 0;
   std::uint64_t staleDampingTicks_ = 0, dampingUpdates_ = 0;
   DampingRequest dampingRequest_;
-  DampingResult dampingResult_;
 
   // Operator.
   bool armedRequest_ = false, estop_ = false;
