@@ -71,49 +71,69 @@ void BM_ThreadCpuClock(benchmark::State& state) {
 }
 BENCHMARK(BM_ThreadCpuClock);
 
-// Work that touches no memory: its time varies only by what the platform takes from the CPU.
-double spinWork(std::int64_t iterations) noexcept {
+// The tick's work: `rounds` passes over `pages` pages of `memory`, one cache line of each page
+// per pass, or with no pages arithmetic in registers only (a round is then 100 steps).
+double tickWork(const std::vector<double>& memory, std::int64_t pages, std::int64_t rounds) {
   double x = 1.0;
-  for (std::int64_t i = 0; i < iterations; ++i) x = x * 1.0000001 + 0.5;
+  if (pages == 0) {
+    for (std::int64_t i = 0; i < rounds * 100; ++i) x = x * 1.0000001 + 0.5;
+    return x;
+  }
+  constexpr std::int64_t kDoublesPerPage = 4096 / sizeof(double), kDoublesPerLine = 8;
+  for (std::int64_t r = 0; r < rounds; ++r) {
+    const std::int64_t line = (r % (kDoublesPerPage / kDoublesPerLine)) * kDoublesPerLine;
+    for (std::int64_t p = 0; p < pages; ++p) {
+      x += memory[static_cast<std::size_t>(p * kDoublesPerPage + line)];
+    }
+  }
   return x;
 }
 
-// The iterations that take `us` microseconds here (the median of 200 timings).
-std::int64_t iterationsFor(double us) {
-  constexpr std::int64_t kProbe = 100'000;
+// The rounds that take `us` microseconds here (the median of 200 timings, caches warm).
+std::int64_t roundsFor(const std::vector<double>& memory, std::int64_t pages, double us) {
+  constexpr std::int64_t kProbe = 1000;
   std::vector<std::int64_t> ns;
   for (int k = 0; k < 200; ++k) {
     const std::int64_t a = nowNs();
-    benchmark::DoNotOptimize(spinWork(kProbe));
+    benchmark::DoNotOptimize(tickWork(memory, pages, kProbe));
     ns.push_back(nowNs() - a);
   }
   std::nth_element(ns.begin(), ns.begin() + 100, ns.end());
-  return static_cast<std::int64_t>(us * 1e3 / static_cast<double>(ns[100]) * kProbe);
+  return std::max<std::int64_t>(
+      1, static_cast<std::int64_t>(us * 1e3 / static_cast<double>(ns[100]) * kProbe));
 }
 
 class FixedWorkTick final : public mimetic::firmware::rt::TickHandler {
  public:
-  FixedWorkTick(std::int64_t iterations, std::uint64_t ticks)
-      : iterations_(iterations), left_(ticks) {}
+  FixedWorkTick(const std::vector<double>& memory, std::int64_t pages, std::int64_t rounds,
+                std::uint64_t ticks)
+      : memory_(memory), pages_(pages), rounds_(rounds), left_(ticks) {}
   mimetic::firmware::rt::TickVerdict tick(
       const mimetic::firmware::rt::TickTiming&) noexcept override {
-    benchmark::DoNotOptimize(spinWork(iterations_));
+    benchmark::DoNotOptimize(tickWork(memory_, pages_, rounds_));
     return --left_ == 0 ? mimetic::firmware::rt::TickVerdict::kStop
                         : mimetic::firmware::rt::TickVerdict::kContinue;
   }
 
  private:
-  std::int64_t iterations_;
+  const std::vector<double>& memory_;
+  std::int64_t pages_, rounds_;
   std::uint64_t left_;
 };
 
 // 30 s of 2 ms ticks doing a fixed `range(0)` us of work, set up as mimeticd sets up its loop
 // (SCHED_FIFO 80 where permitted, pinned to CPU 1, the CPU keeper beside it): the compute
 // percentiles are the platform's floor for a tick of that length. 8 us is the firmware's
-// median tick, 18 us its median while performing a primitive.
+// median tick, 18 us its median while performing a primitive. With `range(1)` pages the work
+// reads the same that many pages every tick instead of staying in registers: on a VM whose
+// host keeps the guest's page tables (PVM's virtual TLB here) the tail grows with the pages a
+// tick touches, not only with its length.
 void BM_FixedWorkTick(benchmark::State& state) {
   namespace rt = mimetic::firmware::rt;
-  const std::int64_t iterations = iterationsFor(static_cast<double>(state.range(0)));
+  const std::int64_t pages = state.range(1);
+  const std::vector<double> memory(static_cast<std::size_t>(std::max<std::int64_t>(pages, 1)) * 512,
+                                   1.0);
+  const std::int64_t rounds = roundsFor(memory, pages, static_cast<double>(state.range(0)));
   constexpr std::uint64_t kTicks = 15'000;
   rt::RtSetup setup;
   setup.fifoPriority = 80;
@@ -121,7 +141,7 @@ void BM_FixedWorkTick(benchmark::State& state) {
   setup.lockMemory = false;  // the process's pages are the benchmark's, all touched already
   setup.overrunFaultAfter = 1'000'000;
   for (auto _ : state) {
-    FixedWorkTick work(iterations, kTicks);
+    FixedWorkTick work(memory, pages, rounds, kTicks);
     rt::PeriodicThread loop(work, setup);
     rt::CpuKeeper keeper;
     loop.start();
@@ -136,7 +156,14 @@ void BM_FixedWorkTick(benchmark::State& state) {
     state.counters["over50us"] = static_cast<double>(c.countAboveUs(50));
   }
 }
-BENCHMARK(BM_FixedWorkTick)->Arg(8)->Arg(18)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_FixedWorkTick)
+    ->ArgNames({"us", "pages"})
+    ->Args({8, 0})
+    ->Args({18, 0})
+    ->Args({18, 50})
+    ->Args({18, 400})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
 
 }  // namespace
 
