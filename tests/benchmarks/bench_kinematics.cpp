@@ -49,7 +49,7 @@ void BM_Mimetic_ForwardKinematicsOnly(benchmark::State& state) {
 BENCHMARK(BM_Mimetic_ForwardKinematicsOnly);
 
 // The legs' odometry the loop runs every tick of a primitive: FK of the chains to the soles
-// and palms, then the base from both soles (eq.-free: sec. 3.2's standing robot).
+// and palms, then the base from both soles (sec. 3.2's standing robot).
 void BM_StandingBase_Update(benchmark::State& state) {
   const RobotModel& m = defaultRobot();
   const Eigen::VectorXd stance = Eigen::VectorXd::Zero(m.nq());

@@ -42,7 +42,8 @@ void TakenTimeCounter::onSpin(std::uint64_t ticksBefore, std::int64_t nowNs,
   // the read before `last` and before the read after `now`: equal counts, no tick in it.
   // (With the count read once per spin, after the clock, a tick that preempted the spinner
   // between the two reads fell into the next gap as taken time: the keeper reported 750-1100
-  // gaps over 20 us a second in 60 s sessions; read this way, 53-88.)
+  // gaps over 20 us a second in 60 s sessions; read this way, 53-350, as the host's share
+  // varies by the hour.)
   const std::int64_t gap = nowNs - lastNs_;
   if (gap > kGap20Ns && ticksAfter == ticksBeforeLast_) {
     ++counted_.over20us;
