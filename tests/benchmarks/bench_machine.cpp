@@ -4,8 +4,9 @@
 // hypervisor, another task). A tick of T us is hit by a gap of at least G us with probability
 // about rate(G) * T: that share of ticks reads at least G us slower, whatever the code does.
 // Also the price of one system call, which the tick pays for every socket it reads or writes,
-// and the compute histogram of a tick that does a fixed amount of work in registers on the
-// loop's own machinery: what the platform alone makes of a tick as long as the firmware's.
+// and the compute histogram of a tick that does a fixed amount of work (in registers, or over a
+// fixed set of pages) on the loop's own machinery: what the platform alone makes of a tick as
+// long as the firmware's.
 #include <benchmark/benchmark.h>
 #include <time.h>
 #include <unistd.h>
