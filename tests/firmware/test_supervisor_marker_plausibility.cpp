@@ -179,6 +179,26 @@ TEST(MarkerPlausibility, JumpIsExcluded) {
   });
 }
 
+TEST(MarkerPlausibility, AMoveOverSeveralFrameIntervalsIsNoJump) {
+  // The free head marker moves 25 cm between two checked frames: a jump if they are one
+  // interval (10 ms) apart, a plausible 10 m/s if three lay between them (40 ms: the loop
+  // stalled and took only the newest); not if they were 20 ms apart.
+  const Scene scene;
+  for (const auto& [seconds, jumps] : {std::pair{0.0, true}, std::pair{0.01, true},
+                                       std::pair{0.02, true}, std::pair{0.04, false}}) {
+    SCOPED_TRACE(testing::Message() << seconds << " s apart");
+    auto checker = givenReferences(scene, sceneConfig());
+    std::array<bool, kMarkers> visible;
+    visible.fill(true);
+    sv::ExclusionMask out;
+    auto p = scene.frame(0);
+    checker->check(p.data(), visible.data(), kMarkers, out);
+    p[10] += Vector3d(0.25, 0.0, 0.0);
+    checker->check(p.data(), visible.data(), kMarkers, out, seconds);
+    EXPECT_EQ(out.jumped, jumps ? bit(10) : 0U);
+  }
+}
+
 TEST(MarkerPlausibility, MissingMarkerIsNotImplausible) {
   const Scene scene;
   auto checker = givenReferences(scene, sceneConfig());
@@ -358,6 +378,8 @@ TEST(MarkerPlausibility, EveryInvalidConfigurationFieldIsNamedAndThrows) {
       {[](auto& c) { c.distanceToleranceM = INFINITY; }, "distanceToleranceM"},
       {[](auto& c) { c.jumpLimitM = -1.0; }, "jumpLimitM"},
       {[](auto& c) { c.readmitFrames = 0; }, "readmitFrames"},
+      {[](auto& c) { c.framePeriodS = 0.0; }, "framePeriodS"},
+      {[](auto& c) { c.framePeriodS = NAN; }, "framePeriodS"},
   };
   for (const auto& bad : cases) {
     auto c = sceneConfig();

@@ -45,6 +45,7 @@ const char* MarkerPlausibility::validate(const MarkerPlausibilityConfig& c) noex
     return "distanceToleranceM: expected a finite value > 0 [m]";
   }
   if (!positiveFinite(c.jumpLimitM)) return "jumpLimitM: expected a finite value > 0 [m]";
+  if (!positiveFinite(c.framePeriodS)) return "framePeriodS: expected a finite value > 0 [s]";
   if (c.readmitFrames < 1) return "readmitFrames: expected >= 1";
   return nullptr;
 }
@@ -135,7 +136,8 @@ void MarkerPlausibility::finishLearning() noexcept {
 }
 
 PlausibilityStatus MarkerPlausibility::check(const Eigen::Vector3d* positions, const bool* visible,
-                                             std::size_t count, ExclusionMask& out) noexcept {
+                                             std::size_t count, ExclusionMask& out,
+                                             double secondsSincePrevious) noexcept {
   out = ExclusionMask{};
   const std::size_t n = config_.markerCount;
   if (positions == nullptr || visible == nullptr || count != n) {
@@ -143,7 +145,10 @@ PlausibilityStatus MarkerPlausibility::check(const Eigen::Vector3d* positions, c
     return PlausibilityStatus::BadInput;
   }
 
-  // Visibility and the jump test.
+  // Visibility and the jump test, over as many frame intervals as lie between the two frames
+  // (a NaN or negative gap counts as one).
+  const double intervals = std::fmax(1.0, secondsSincePrevious / config_.framePeriodS);
+  const double jumpLimit = config_.jumpLimitM * intervals;
   std::uint64_t seen = 0;
   std::uint64_t jumped = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -151,8 +156,8 @@ PlausibilityStatus MarkerPlausibility::check(const Eigen::Vector3d* positions, c
     seen |= bit(i);
     const Eigen::Vector3d& p = positions[i];
     // A non-finite position counts as a jump: it cannot be placed anywhere.
-    const bool moved = (previousValid_ & bit(i)) != 0 && p.allFinite() &&
-                       (p - previous_[i]).norm() > config_.jumpLimitM;
+    const bool moved =
+        (previousValid_ & bit(i)) != 0 && p.allFinite() && (p - previous_[i]).norm() > jumpLimit;
     if (!p.allFinite() || moved) jumped |= bit(i);
   }
   const std::uint64_t candidates = seen & ~jumped;

@@ -3,8 +3,9 @@
 // from the sum of eq. 3, but "incorrect marker labeling and the possibility that markers are
 // detaching from the human ... must be treated by an additional software safety layer". This is
 // that layer. Markers on the same rigid body keep their mutual distances, so per mocap frame:
-//   - jump:         a marker moved more than jumpLimitM since the previous frame it was seen in
-//                   consecutively (a swap across bodies or a tracking glitch);
+//   - jump:         a marker moved more than jumpLimitM per frame interval since the previous
+//                   frame it was seen in consecutively (a swap across bodies or a tracking
+//                   glitch);
 //   - inconsistent: its distances to the other visible markers of its body disagree with the
 //                   reference distances by more than distanceToleranceM. The markers to blame
 //                   are found greedily: repeatedly exclude the marker with the most
@@ -47,6 +48,10 @@ struct MarkerPlausibilityConfig {
   std::array<std::uint8_t, kMaxMarkers> body{};
   double distanceToleranceM = 0.02;  ///< [m] > 0; allowed error of a pair distance
   double jumpLimitM = 0.10;          ///< [m] > 0; largest move between consecutive frames
+  /// [s] > 0; the stream's frame interval. jumpLimitM holds per interval: two checked frames
+  /// further apart (frames the loop did not take, a stalled sender) may be n intervals apart,
+  /// and a marker may then move n times as far (a bound on speed, not on a frame's step).
+  double framePeriodS = 0.01;
   std::uint32_t readmitFrames = 10;  ///< >= 1; plausible frames before re-admission (K)
   std::uint32_t learnFrames = 0;     ///< 0: references are given; else frames to learn from
 };
@@ -94,9 +99,11 @@ class MarkerPlausibility {
   void relearn() noexcept;
 
   /// Checks one mocap frame: `positions` [m] and `visible` for `count` markers (the positions of
-  /// invisible markers are not read). Fills `out`. Real-time safe.
+  /// invisible markers are not read), `secondsSincePrevious` after the previous frame checked
+  /// (its capture time; 0 or anything up to framePeriodS: one interval). Fills `out`.
+  /// Real-time safe.
   PlausibilityStatus check(const Eigen::Vector3d* positions, const bool* visible, std::size_t count,
-                           ExclusionMask& out) noexcept;
+                           ExclusionMask& out, double secondsSincePrevious = 0.0) noexcept;
 
   bool learning() const noexcept { return learnRemaining_ > 0; }
   std::size_t pairCount() const noexcept { return pairCount_; }
