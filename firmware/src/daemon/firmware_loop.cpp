@@ -196,9 +196,16 @@ void FirmwareLoop::readMocap(std::int64_t now) noexcept {
     markerVisible_[m.id] = m.visible;
     markerPos_[m.id] = options_.labToRobot * Eigen::Vector3d(m.x, m.y, m.z);
   }
+  // The jump test allows for the frames between this one and the last one taken: after a
+  // stall of the loop (or of the sender) the newest frame is many intervals on, and a hand in a
+  // high five moves well over the limit of one.
+  const double sincePrevious =
+      havePrevious_ && frame_.captureTimeNs > previousFrame_.captureTimeNs
+          ? static_cast<double>(frame_.captureTimeNs - previousFrame_.captureTimeNs) * 1e-9
+          : 0.0;
   plausibility_->check(markerPos_.data(), markerVisible_.data(),
                        std::min<std::size_t>(parts_.markers.markers.size(), kMaxMarkers),
-                       exclusion_);
+                       exclusion_, sincePrevious);
 }
 
 void FirmwareLoop::checkMonitors(const rt::TickTiming& timing, std::int64_t now) noexcept {
