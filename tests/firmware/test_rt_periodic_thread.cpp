@@ -165,3 +165,27 @@ TEST(PeriodicThread, RequestStopEndsARunningThread) {
   EXPECT_GE(ticks, 5U);
   EXPECT_EQ(loop.stats().ticks, ticks);
 }
+
+TEST(FirstDeadlineOnGrid, IsTheFirstGridPointAfterNowOnEitherSideOfTheAnchor) {
+  EXPECT_EQ(rt::firstDeadlineOnGrid(1'000, 100, 1'000), 1'100);  // on a grid point: the next
+  EXPECT_EQ(rt::firstDeadlineOnGrid(1'000, 100, 1'050), 1'100);
+  EXPECT_EQ(rt::firstDeadlineOnGrid(1'000, 100, 1'199), 1'200);
+  EXPECT_EQ(rt::firstDeadlineOnGrid(1'000, 100, 950), 1'000);  // before the anchor
+  EXPECT_EQ(rt::firstDeadlineOnGrid(1'000, 100, 900), 1'000);
+  EXPECT_EQ(rt::firstDeadlineOnGrid(1'000, 100, 899), 900);
+  EXPECT_EQ(rt::firstDeadlineOnGrid(1'000, 100, 1), 100);
+}
+
+TEST(PeriodicThread, AnAnchoredThreadTicksOnItsGridWhenStartedLate) {
+  // Anchored 10.5 periods in the past: the deadlines keep the anchor's phase.
+  Recorder handler(8);
+  handler.stopAfter = 5;
+  rt::PeriodicThread loop(handler, periodOf(kPeriod));
+  const std::int64_t anchor = rt::MonotonicClock{}.nowNs() - 21 * kPeriod / 2;
+  ASSERT_FALSE(loop.start(anchor).fatal());
+  loop.join();
+  ASSERT_EQ(handler.seen.size(), 5U);
+  for (const rt::TickTiming& t : handler.seen) {
+    EXPECT_EQ((t.scheduledNs - anchor) % kPeriod, 0) << t.index;  // resyncs stay on it too
+  }
+}

@@ -154,17 +154,22 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
   damping.start();
   symbolic.start();
   recorder.start();
-  const rt::SetupReport threadReport = thread.start();
-  if (!threadReport.allSucceeded()) say("loop thread: %s", threadReport.describe().c_str());
   // The simulated drives and sensors step in a thread of their own, half a period after the
   // loop on its CPU (world_thread.hpp): the tick's compute is the firmware's, as on the robot.
+  // Both run on one grid from a common anchor, the world started first: however late either
+  // thread starts on a loaded machine, the world is stepping before the loop's first tick
+  // waits for the drives' answers, and their phases stay half a period apart. (Started after
+  // the loop with a sleep between, a loaded machine once delayed the world past three ticks:
+  // a StaleFeedback fault while configuring.)
+  const std::int64_t anchor = rt::MonotonicClock{}.nowNs() + 5 * rtSetup.periodNs;
   std::unique_ptr<WorldThread> world;
   if (sim) {
     world = std::make_unique<WorldThread>(*sim, worldSetupFor(rtSetup));
-    std::this_thread::sleep_for(std::chrono::nanoseconds(rtSetup.periodNs / 2));
-    const rt::SetupReport worldReport = world->start();
+    const rt::SetupReport worldReport = world->start(anchor + rtSetup.periodNs / 2);
     if (!worldReport.allSucceeded()) say("world thread: %s", worldReport.describe().c_str());
   }
+  const rt::SetupReport threadReport = thread.start(anchor);
+  if (!threadReport.allSucceeded()) say("loop thread: %s", threadReport.describe().c_str());
   // Keeping the CPU awake is for latency, not a guarantee the loop needs: a refusal only warns,
   // whatever loop.setup_failure says.
   rt::CpuKeeper keeper;

@@ -11,8 +11,8 @@ WorldThread::~WorldThread() {
   stop();
 }
 
-rt::SetupReport WorldThread::start() {
-  return thread_->start();
+rt::SetupReport WorldThread::start(std::int64_t phaseAnchorNs) {
+  return thread_->start(phaseAnchorNs);
 }
 
 void WorldThread::stop() {

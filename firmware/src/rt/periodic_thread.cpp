@@ -85,9 +85,19 @@ void PeriodicThread::resetRun() noexcept {
   ticksCompleted_.store(0, std::memory_order_relaxed);
 }
 
-SetupReport PeriodicThread::start() {
+std::int64_t firstDeadlineOnGrid(std::int64_t anchorNs, std::int64_t periodNs,
+                                 std::int64_t nowNs) noexcept {
+  // Floor division of (now - anchor) by the period, for either sign.
+  const std::int64_t offset = nowNs - anchorNs;
+  std::int64_t k = offset / periodNs;
+  if (offset % periodNs < 0) --k;
+  return anchorNs + (k + 1) * periodNs;
+}
+
+SetupReport PeriodicThread::start(std::int64_t phaseAnchorNs) {
   if (joinable_) throw std::logic_error("PeriodicThread::start: already started; join() first");
   resetRun();
+  phaseAnchorNs_ = phaseAnchorNs;
   threadReady_.store(false, std::memory_order_relaxed);
   SetupReport report;
   report.policy = setup_.onFailure;
@@ -154,13 +164,16 @@ std::uint64_t PeriodicThread::runSynchronously(std::uint64_t ticks, TickClock& c
     throw std::logic_error("PeriodicThread::runSynchronously: the loop thread is running");
   }
   resetRun();
+  phaseAnchorNs_ = 0;
   return loop(clock, ticks);
 }
 
 std::uint64_t PeriodicThread::loop(TickClock& clock, std::uint64_t maxTicks) noexcept {
   LoopStats& stats = *stats_;
   const std::int64_t period = setup_.periodNs;
-  std::int64_t deadline = clock.nowNs() + period;
+  const std::int64_t begin = clock.nowNs();
+  std::int64_t deadline =
+      phaseAnchorNs_ > 0 ? firstDeadlineOnGrid(phaseAnchorNs_, period, begin) : begin + period;
   std::int64_t previousComputeNs = 0;
   std::uint64_t missed = 0;
   std::uint64_t ticks = 0;

@@ -29,8 +29,9 @@ class WorldThread final : public rt::TickHandler {
   WorldThread(const WorldThread&) = delete;
   WorldThread& operator=(const WorldThread&) = delete;
 
-  /// Starts stepping; a refused real-time attribute only warns (returned in the report).
-  rt::SetupReport start();
+  /// Starts stepping, on the grid phaseAnchorNs + k period when > 0 (PeriodicThread::start);
+  /// a refused real-time attribute only warns (returned in the report).
+  rt::SetupReport start(std::int64_t phaseAnchorNs = 0);
   /// Stops after the current step and joins.
   void stop();
   /// The world's step times (read after stop()).

@@ -47,6 +47,11 @@ struct LoopStats {
   std::uint64_t ticks = 0;
 };
 
+/// The first deadline on the grid anchorNs + k * periodNs (k any integer) that lies after
+/// nowNs. periodNs > 0. Real-time safe.
+std::int64_t firstDeadlineOnGrid(std::int64_t anchorNs, std::int64_t periodNs,
+                                 std::int64_t nowNs) noexcept;
+
 class PeriodicThread {
  public:
   /// Keeps a reference to `handler` (must outlive this). Allocates the statistics (about
@@ -63,7 +68,10 @@ class PeriodicThread {
   /// once the thread's setup is done; if report.fatal() the thread has already ended without
   /// ticking. Process-wide steps (mlockall) are setupProcess()'s job. Throws std::logic_error
   /// if running, std::system_error if no thread can be created. Not real-time safe.
-  SetupReport start();
+  /// With `phaseAnchorNs` > 0 (monotonic clock) the deadlines fall on phaseAnchorNs + k period,
+  /// the first one ahead when the loop begins (firstDeadlineOnGrid): threads anchored alike
+  /// keep their phases however late each one starts. 0: one period after the loop begins.
+  SetupReport start(std::int64_t phaseAnchorNs = 0);
   /// Asks the loop to stop after the current tick. Any thread; real-time safe.
   void requestStop() noexcept { stopRequested_.store(true, std::memory_order_relaxed); }
   /// Waits for the loop thread to end (no-op when none). Not real-time safe.
@@ -93,6 +101,7 @@ class PeriodicThread {
 
   TickHandler& handler_;
   RtSetup setup_;
+  std::int64_t phaseAnchorNs_ = 0;  // start()'s; runSynchronously ticks from its clock's now
   std::unique_ptr<LoopStats> stats_;
   std::atomic<bool> stopRequested_{false};
   std::atomic<std::uint64_t> ticksCompleted_{0};
