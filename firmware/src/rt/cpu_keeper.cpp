@@ -131,6 +131,11 @@ void* CpuKeeper::spin(void* self) noexcept {
     const std::int64_t now = clock.nowNs();
     counter.onSpin(ticksBefore, now, ticksOf());
   }
+  // The gap in which the stop came: a spinner starved until after stop() (a loaded machine
+  // runs anything before a SCHED_IDLE thread) would otherwise leave it uncounted.
+  const std::uint64_t ticksBefore = ticksOf();
+  const std::int64_t now = clock.nowNs();
+  counter.onSpin(ticksBefore, now, ticksOf());
   keeper.stolen_ = counter.result();
   return nullptr;
 }
