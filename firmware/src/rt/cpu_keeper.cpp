@@ -124,18 +124,19 @@ void* CpuKeeper::spin(void* self) noexcept {
   MonotonicClock clock;  // the vDSO: no system call
   TakenTimeCounter counter;
   counter.start(ticksOf(), clock.nowNs());
-  while (!keeper.stop_.load(std::memory_order_relaxed)) {
-    cpuRelax();
-    keeper.spins_.store(++n, std::memory_order_relaxed);  // a plain store: no locked add
+  const auto observe = [&]() noexcept {
     const std::uint64_t ticksBefore = ticksOf();
     const std::int64_t now = clock.nowNs();
     counter.onSpin(ticksBefore, now, ticksOf());
+  };
+  while (!keeper.stop_.load(std::memory_order_relaxed)) {
+    cpuRelax();
+    keeper.spins_.store(++n, std::memory_order_relaxed);  // a plain store: no locked add
+    observe();
   }
   // The gap in which the stop came: a spinner starved until after stop() (a loaded machine
   // runs anything before a SCHED_IDLE thread) would otherwise leave it uncounted.
-  const std::uint64_t ticksBefore = ticksOf();
-  const std::int64_t now = clock.nowNs();
-  counter.onSpin(ticksBefore, now, ticksOf());
+  observe();
   keeper.stolen_ = counter.result();
   return nullptr;
 }
