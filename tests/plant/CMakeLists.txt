@@ -8,6 +8,7 @@ mimetic_add_test(test_plant unit
   test_plant.cpp
   test_plant_command.cpp
   test_hand_contact.cpp
+  test_object_dictionary.cpp
 )
 target_link_libraries(test_plant PRIVATE mimetic::plant)
 mimetic_no_unity(test_plant.cpp)

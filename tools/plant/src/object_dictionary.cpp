@@ -1,4 +1,5 @@
-// The emulated drives' object dictionary: a sorted, fixed vector of entries.
+// The emulated drives' object dictionary: a sorted, fixed vector of entries and a hash of
+// their keys.
 #include "mimetic/plant/object_dictionary.hpp"
 
 #include <algorithm>
@@ -50,14 +51,36 @@ void ObjectDictionary::seal() {
     return odKey(a.index, a.subIndex) < odKey(b.index, b.subIndex);
   });
   entries_.shrink_to_fit();
+  if (entries_.size() >= kEmptySlot) throw std::invalid_argument("object dictionary too large");
+  std::size_t slots = 16;
+  slotShift_ = 28;
+  while (slots < 4 * entries_.size()) {
+    slots *= 2;
+    --slotShift_;
+  }
+  slots_.assign(slots, Slot{});
+  for (std::size_t i = 0; i < entries_.size(); ++i) {
+    const std::uint32_t key = odKey(entries_[i].index, entries_[i].subIndex);
+    std::size_t s = home(key);
+    while (slots_[s].entry != kEmptySlot) s = (s + 1) & (slots - 1);
+    slots_[s] = {key, static_cast<std::uint16_t>(i)};
+  }
   sealed_ = true;
 }
 
+std::size_t ObjectDictionary::home(std::uint32_t key) const noexcept {
+  return static_cast<std::uint32_t>(key * 0x9E3779B1u) >> slotShift_;  // Fibonacci hashing
+}
+
 const OdEntry* ObjectDictionary::find(std::uint16_t index, std::uint8_t subIndex) const noexcept {
+  if (slots_.empty()) return nullptr;  // not sealed yet
   const std::uint32_t key = odKey(index, subIndex);
-  const auto it = std::lower_bound(entries_.begin(), entries_.end(), key, before);
-  if (it == entries_.end() || odKey(it->index, it->subIndex) != key) return nullptr;
-  return &*it;
+  const std::size_t last = slots_.size() - 1;
+  for (std::size_t s = home(key);; s = (s + 1) & last) {
+    const Slot& slot = slots_[s];
+    if (slot.entry == kEmptySlot) return nullptr;
+    if (slot.key == key) return &entries_[slot.entry];
+  }
 }
 
 OdEntry* ObjectDictionary::findMutable(std::uint16_t index, std::uint8_t subIndex) noexcept {

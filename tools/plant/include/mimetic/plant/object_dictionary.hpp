@@ -3,12 +3,15 @@
 // bytes addressed by index and sub-index, with their access type, PDO mappability and the
 // factory value that NMT reset communication (0x1000-0x1FFF) or reset node (all) restores.
 // Built once at configure time (allocates); every access afterwards is noexcept and
-// allocation-free (a binary search in a sorted, fixed vector).
+// allocation-free: an open-addressing hash of the keys, since a drive looks up some fifty
+// entries a cycle (PDO mappings, statusword, positions) and a binary search over its sixty
+// entries was more than half of the simulated robot's step.
 //
 // Values are stored as the raw little-endian bit pattern zero-extended to 32 bits (an INTEGER8
 // of -3 is 0xFD), exactly as an expedited SDO transfers it.
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace mimetic::plant {
@@ -72,8 +75,18 @@ class ObjectDictionary {
 
  private:
   OdEntry* findMutable(std::uint16_t index, std::uint8_t subIndex) noexcept;
+  /// The first slot to probe for `key`.
+  std::size_t home(std::uint32_t key) const noexcept;
 
-  std::vector<OdEntry> entries_;
+  static constexpr std::uint16_t kEmptySlot = std::numeric_limits<std::uint16_t>::max();
+  struct Slot {
+    std::uint32_t key = 0;
+    std::uint16_t entry = kEmptySlot;  ///< index into entries_
+  };
+
+  std::vector<OdEntry> entries_;  // sorted by key once sealed (reset and hasIndex scan it)
+  std::vector<Slot> slots_;       // a power of two, at most a quarter full: short probes
+  unsigned slotShift_ = 32;       // 32 - log2(slots_.size()), for the multiplicative hash
   bool sealed_ = false;
 };
 
