@@ -24,7 +24,11 @@ using mocap::Motion;
 hal::can::InProcessEndpointConfig endpoint(const std::string& name) {
   hal::can::InProcessEndpointConfig c;
   c.name = name;
-  c.queueCapacity = 1024;
+  // A bus's traffic is a few frames a cycle (3 RPDOs and a SYNC one way, 6 TPDOs the other) and
+  // a heartbeat per drive every 100 ms: 128 frames hold 20 cycles, or a 1 s stall's heartbeats.
+  // A ring much larger than that is cold when the loop comes back to a cell (1024 cells of 96
+  // bytes, 24 queues: 2.3 MB streamed through the caches and the TLB every 340 ms).
+  c.queueCapacity = 128;
   c.fd = false;
   return c;
 }
