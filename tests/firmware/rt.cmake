@@ -11,6 +11,7 @@ mimetic_add_test(test_fw_rt unit
   test_rt_phase_profile.cpp
   test_rt_atomic_file.cpp
   test_rt_black_box.cpp
+  test_rt_cold_cache_clock.cpp
   test_rt_no_alloc.cpp
 )
 target_link_libraries(test_fw_rt PRIVATE mimetic::firmware)

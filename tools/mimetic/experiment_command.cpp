@@ -203,6 +203,9 @@ void addExperimentCommand(CLI::App& app) {
   inter->add_flag("--shortcuts", ia->options.shortcuts,
                   "chain interactions without returning home (short-cut connections)");
   inter->add_option("-o,--output", ia->options.outDir, "output folder")->capture_default_str();
+  inter->add_flag("--cold-ticks", ia->options.coldTicks,
+                  "every tick starts with cold caches and TLB: the firmware compute reported is "
+                  "the worst case that noise makes of a tick (for measuring its memory footprint)");
   inter->add_flag("-v,--verbose", ia->options.verbose,
                   "the symbolic layer's decisions per interaction");
   inter->callback([ia] {

@@ -1,11 +1,13 @@
 #include "mimetic/firmware/daemon/virtual_session.hpp"
 
 #include <atomic>
+#include <optional>
 #include <thread>
 
 #include "mimetic/firmware/daemon/damping_worker.hpp"
 #include "mimetic/firmware/daemon/plant_process_world.hpp"
 #include "mimetic/firmware/daemon/session.hpp"
+#include "mimetic/firmware/rt/cold_cache_clock.hpp"
 #include "mimetic/firmware/rt/tick_clock.hpp"
 
 namespace mimetic::firmware::daemon {
@@ -67,7 +69,10 @@ SessionReport runVirtualSession(const DaemonConfig& config, const VirtualSession
   rt::RtSetup setup = rtSetupOf(config);
   setup.fifoPriority = 0;  // nothing to schedule: the ticks run in this thread
   rt::PeriodicThread ticks(loop, setup);
-  rt::VirtualClock clock(bootNow);
+  rt::VirtualClock warm(bootNow);
+  std::optional<rt::ColdCacheClock> cold;
+  if (o.coldTicks) cold.emplace(bootNow);
+  rt::TickClock& clock = cold ? static_cast<rt::TickClock&>(*cold) : warm;
   std::atomic<std::int64_t> virtualNow{bootNow};
   PartnerOptions po;
   po.seed = o.seed;

@@ -4,6 +4,7 @@
 find_package(Threads REQUIRED)
 target_sources(mimetic_firmware PRIVATE
   src/rt/black_box.cpp
+  src/rt/cold_cache_clock.cpp
   src/rt/cpu_keeper.cpp
   src/rt/latency_histogram.cpp
   src/rt/periodic_thread.cpp

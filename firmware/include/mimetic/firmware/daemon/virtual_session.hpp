@@ -26,6 +26,9 @@ struct VirtualSessionOptions {
   /// interfaces with its control socket here (plant_process_world.hpp); "": the in-process
   /// simulated robot.
   std::string plantControl;
+  /// Every tick starts with cold caches and TLB (rt::ColdCacheClock): the firmware compute
+  /// reported is then the worst case that noise makes of a tick, reproducible from run to run.
+  bool coldTicks = false;
 };
 
 /// Runs the session; throws as runDaemon does on configuration problems.
