@@ -256,6 +256,11 @@ add_test(NAME cli.experiment_interaction
   COMMAND mimetic experiment interaction --minutes 1 --seed 2 -o ${CMAKE_BINARY_DIR}/cli_interaction)
 set_tests_properties(cli.experiment_interaction PROPERTIES LABELS integration
   PASS_REGULAR_EXPRESSION "with the cooperative answer \\(interaction recognized\\): [1-9]")
+# --cold-ticks: the caches and the TLB emptied before every one of the 3000 ticks.
+add_test(NAME cli.experiment_interaction_cold_ticks
+  COMMAND mimetic experiment interaction --minutes 0.1 --seed 2 --cold-ticks)
+set_tests_properties(cli.experiment_interaction_cold_ticks PROPERTIES LABELS integration
+  PASS_REGULAR_EXPRESSION "cold ticks: [1-9][0-9]+ waits emptied")
 add_test(NAME cli.imitate_bad_robot
   COMMAND mimetic imitate synthetic:squat --robot ${CMAKE_SOURCE_DIR}/config/robots/README.md -o ${CMAKE_BINARY_DIR}/cli_bad)
 set_tests_properties(cli.imitate_bad_robot PROPERTIES LABELS unit WILL_FAIL TRUE)

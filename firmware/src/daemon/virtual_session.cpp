@@ -131,6 +131,10 @@ SessionReport runVirtualSession(const DaemonConfig& config, const VirtualSession
     }
   }
   if (partner) partner->stop();
+  if (cold) {
+    say("cold ticks: %llu waits emptied the caches and the TLB (the compute below is cold)",
+        static_cast<unsigned long long>(cold->evictions()));
+  }
   if (o.verbose && partner) {
     say("partner frames sent %llu, mocap accepted %llu (gaps %llu, stale %llu), symbolic frames "
         "%llu",
