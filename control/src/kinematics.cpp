@@ -11,7 +11,9 @@ KinematicsData::KinematicsData(const RobotModel& model)
       markerJacobian(3 * static_cast<Eigen::Index>(model.markers.size()), model.nv()),
       comJacobian(3, model.nv()),
       subtreeMass(model.links.size(), 0.0),
-      subtreeMoment(model.links.size(), Eigen::Vector3d::Zero()) {
+      subtreeMoment(model.links.size(), Eigen::Vector3d::Zero()),
+      linkForce(model.links.size(), Eigen::Vector3d::Zero()),
+      linkMoment(model.links.size(), Eigen::Vector3d::Zero()) {
   markerPosition.setZero();
   markerJacobian.setZero();
   comJacobian.setZero();
@@ -191,6 +193,39 @@ void frameJacobian(const RobotModel& model, const KinematicsData& data, int link
         L.multiplier * data.jointAxisWorld[static_cast<std::size_t>(l)];
   }
   J.bottomRightCorner<3, 3>() = base.R;
+}
+
+void clearLinkWrenches(KinematicsData& data) noexcept {
+  for (auto& f : data.linkForce) f.setZero();
+  for (auto& n : data.linkMoment) n.setZero();
+}
+
+void linkWrenchesToGeneralized(const RobotModel& model, KinematicsData& data,
+                               Eigen::Ref<Eigen::VectorXd> out) noexcept {
+  out.setZero();
+  // Children before parents (links are stored parent-first): each joint sees its subtree.
+  for (std::size_t i = model.links.size() - 1; i > 0; --i) {
+    const Link& L = model.links[i];
+    const Eigen::Vector3d& F = data.linkForce[i];
+    const Eigen::Vector3d& N = data.linkMoment[i];
+    if (L.coordinate >= 0) {
+      const Eigen::Vector3d& a = data.jointAxisWorld[i];
+      // The column a x (r - o) of every point r of the subtree, dotted with its force.
+      const double g =
+          L.jointType == JointType::Prismatic ? a.dot(F) : a.dot(N - data.linkPose[i].p.cross(F));
+      out[L.coordinate] += L.multiplier * g;
+    }
+    const auto parent = static_cast<std::size_t>(L.parent);
+    data.linkForce[parent] += F;
+    data.linkMoment[parent] += N;
+  }
+  // The base columns (R, -[r - p]x R) transposed (basePointColumns).
+  const Pose& base = data.linkPose[0];
+  const Eigen::Vector3d& F = data.linkForce[0];
+  const Eigen::Vector3d& N = data.linkMoment[0];
+  const Eigen::Index nq = model.nq();
+  out.segment<3>(nq) = base.R.transpose() * F;
+  out.segment<3>(nq + 3) = base.R.transpose() * (N - base.p.cross(F));
 }
 
 void computeCenterOfMass(const RobotModel& model, KinematicsData& data,

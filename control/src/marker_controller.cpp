@@ -119,6 +119,7 @@ MarkerController::MarkerController(const RobotModel& model, const MarkerControll
   }
   setHandSpringStiffness(params.handSpringStiffness);
   handJ_.setZero(6, model.nv());
+  generalized_.setZero(model.nv());
   DampingDesigner designer;
   if (!designer.design(K, mass_, params.dampingRatio, params.floorOmega, damping_)) {
     throw std::invalid_argument("damping design failed at the home posture of '" + model.name +
@@ -166,7 +167,9 @@ ControlStatus MarkerController::update(const Eigen::Ref<const Eigen::Matrix3Xd>&
                                        std::span<const HandSpringCommand> hands) noexcept {
   ControlStatus status = ControlStatus::Ok;
   forwardKinematics(model_, kin_, state_.base, state_.q);
-  computeMarkerJacobians(model_, kin_);
+  // The springs' sum J_i^T f_i goes through the link wrenches: no marker Jacobian is formed.
+  computeMarkerPositions(model_, kin_);
+  clearLinkWrenches(kin_);
 
   // Which hands are reshaped this tick (sec. 5.2); their markers' springs become one wrench.
   std::array<bool, 2> reshaped{};
@@ -181,7 +184,6 @@ ControlStatus MarkerController::update(const Eigen::Ref<const Eigen::Matrix3Xd>&
 
   // (eq. 3) spring forces of the visible markers.
   const Eigen::Index n = dofs();
-  force_.setZero(n);
   int springs = 0;
   for (std::size_t i = 0; i < model_.markers.size(); ++i) {
     if (i >= visible.size() || visible[i] == 0 || static_cast<Eigen::Index>(i) >= targets.cols())
@@ -216,12 +218,11 @@ ControlStatus MarkerController::update(const Eigen::Ref<const Eigen::Matrix3Xd>&
         applied += delta * params_.wristSpringStiffness * reach;
       }
     }
-    const auto row = 3 * static_cast<Eigen::Index>(i);
-    for (Eigen::Index c = 0; c < n; ++c) {
-      force_(c) +=
-          kin_.markerJacobian.block<3, 1>(row, columns_[static_cast<std::size_t>(c)]).dot(applied);
-    }
+    addPointForce(kin_, model_.markers[i].link, point, applied);
   }
+  linkWrenchesToGeneralized(model_, kin_, generalized_);
+  for (Eigen::Index c = 0; c < n; ++c)
+    force_(c) = generalized_[columns_[static_cast<std::size_t>(c)]];
   if (springs == 0 && status == ControlStatus::Ok) status = ControlStatus::NoMarkers;
   // Hardware-limit repulsion (Hunt-Crossley) on the joints.
   for (int c = 0; c < upper_; ++c) {

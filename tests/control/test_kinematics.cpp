@@ -101,6 +101,47 @@ TEST_P(KinematicsFd, FrameJacobiansMatchFiniteDifferences) {
   }
 }
 
+// The wrench pass gives sum J_i^T f_i without forming J: against the marker Jacobians (checked
+// above by finite differences) and point Jacobians of points on every link, twice in a row
+// (the pass consumes its wrenches, so the second needs its own clear).
+TEST_P(KinematicsFd, LinkWrenchPassIsTheJacobianTransposeOfTheForces) {
+  const RobotModel& m = *model_;
+  KinematicsData data(m);
+  Eigen::MatrixXd Jp(3, m.nv());
+  Eigen::VectorXd pass(m.nv());
+  std::mt19937 rng(13);
+  std::normal_distribution<double> normal(0.0, 10.0);
+  const auto randomForce = [&] { return Eigen::Vector3d(normal(rng), normal(rng), normal(rng)); };
+  for (int trial = 0; trial < 6; ++trial) {
+    const Pose base = test::randomBasePose(rng);
+    const Eigen::VectorXd q = test::randomConfiguration(m, rng);
+    forwardKinematics(m, data, base, q);
+    computeMarkerJacobians(m, data);
+    clearLinkWrenches(data);
+    Eigen::VectorXd expected = Eigen::VectorXd::Zero(m.nv());
+    for (std::size_t i = 0; i < m.markers.size(); ++i) {
+      const Eigen::Vector3d f = randomForce();
+      addPointForce(data, m.markers[i].link, data.markerPosition.col(static_cast<Eigen::Index>(i)),
+                    f);
+      expected +=
+          data.markerJacobian.middleRows<3>(3 * static_cast<Eigen::Index>(i)).transpose() * f;
+    }
+    for (int link = 0; link < static_cast<int>(m.links.size()); ++link) {
+      const Eigen::Vector3d r =
+          data.linkPose[static_cast<std::size_t>(link)] * Eigen::Vector3d(0.05 * trial, -0.1, 0.2);
+      const Eigen::Vector3d f = randomForce();
+      addPointForce(data, link, r, f);
+      pointJacobian(m, data, link, r, Jp);
+      expected += Jp.transpose() * f;
+    }
+    linkWrenchesToGeneralized(m, data, pass);
+    EXPECT_LT((pass - expected).lpNorm<Eigen::Infinity>(),
+              1e-9 * expected.lpNorm<Eigen::Infinity>())
+        << "trial " << trial;
+    EXPECT_GT(expected.lpNorm<Eigen::Infinity>(), 1.0);  // the forces did reach the columns
+  }
+}
+
 TEST_P(KinematicsFd, CenterOfMassJacobianMatchesFiniteDifferences) {
   const RobotModel& m = *model_;
   KinematicsData data(m), plus(m), minus(m);

@@ -32,6 +32,11 @@ struct KinematicsData {
   // Scratch of the centre-of-mass pass (subtree mass and first moment, world).
   std::vector<double> subtreeMass;
   std::vector<Eigen::Vector3d> subtreeMoment;
+
+  // Scratch of the wrench pass (clearLinkWrenches .. linkWrenchesToGeneralized): the force and
+  // its moment about the world origin applied to each link, then to each link's subtree.
+  std::vector<Eigen::Vector3d> linkForce;
+  std::vector<Eigen::Vector3d> linkMoment;
 };
 
 /// Poses of all links for base pose h_b and coordinates q (size nq). Must be called
@@ -72,6 +77,23 @@ void pointJacobian(const RobotModel& model, const KinematicsData& data, int link
 /// frame origin, in world coordinates, to generalized forces (tau, f_base) of eq. 3.
 void frameJacobian(const RobotModel& model, const KinematicsData& data, int link,
                    Eigen::Ref<Eigen::MatrixXd> J) noexcept;
+
+/// sum_i J_i^T f_i for forces f_i (world) at world points r_i on links l_i, without forming any
+/// J_i: clearLinkWrenches, addPointForce for each force, then linkWrenchesToGeneralized, which
+/// passes the links' wrenches down the tree to the root once. Joint j gets a_j . (N - o_j x F)
+/// of the wrench (F, N about the origin) of its subtree, the base (R^T F, R^T (N - p_b x F)).
+/// For the marker springs of eq. 3 this reads and writes a few hundred bytes where the stacked
+/// marker Jacobian is 3 x markers x nv doubles (29 KB for the default robot). Real-time safe.
+void clearLinkWrenches(KinematicsData& data) noexcept;
+inline void addPointForce(KinematicsData& data, int link, const Eigen::Vector3d& point,
+                          const Eigen::Vector3d& force) noexcept {
+  const auto l = static_cast<std::size_t>(link);
+  data.linkForce[l] += force;
+  data.linkMoment[l] += point.cross(force);
+}
+/// Writes all nv entries of `out` (after forwardKinematics); the link wrenches are consumed.
+void linkWrenchesToGeneralized(const RobotModel& model, KinematicsData& data,
+                               Eigen::Ref<Eigen::VectorXd> out) noexcept;
 
 /// Centre of gravity (data.com) and, if asked, its Jacobian (data.comJacobian).
 void computeCenterOfMass(const RobotModel& model, KinematicsData& data, bool withJacobian) noexcept;

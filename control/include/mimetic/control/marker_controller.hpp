@@ -190,7 +190,8 @@ class MarkerController {
   DampingMatrix damping_;
   std::vector<int> handOf_;  // per marker: the Side whose set H it belongs to, or -1
   std::array<double, 2> handStiffness_{};
-  Eigen::MatrixXd handJ_;  // 6 x nv scratch
+  Eigen::MatrixXd handJ_;        // 6 x nv scratch
+  Eigen::VectorXd generalized_;  // nv scratch: the springs' sum J_i^T f_i on every column
 };
 
 }  // namespace mimetic
