@@ -342,7 +342,7 @@ enum class MocapPath { Polled, Feed };
 class SimStack {
  public:
   explicit SimStack(Motion partnerMotion, const std::string& demonstrations = "",
-                    MocapPath path = MocapPath::Polled)
+                    MocapPath path = MocapPath::Polled, bool warmPendingPrimitive = true)
       : config_(loadDaemonConfig(test::source("config/mimeticd.yaml"))),
         robot_(test::defaultRobot()),
         can_(hal::bus::loadCanConfig(config_.can, &robot_)),
@@ -390,7 +390,9 @@ class SimStack {
                     demonstrations.empty() ? nullptr : &x_->toRecorder};
     if (path == MocapPath::Feed) parts.mocapFeed = &x_->mocapFrames;
     feed_ = path == MocapPath::Feed;
-    loop_ = std::make_unique<FirmwareLoop>(parts, loopOptionsOf(config_));
+    LoopOptions options = loopOptionsOf(config_);
+    options.warmPendingPrimitive = warmPendingPrimitive;
+    loop_ = std::make_unique<FirmwareLoop>(parts, options);
     world_ = std::make_unique<MeasuredWorld>(*sim_, share_);
     loop_->setPrimitivesReady(true);
     loop_->setWorld(world_.get());
@@ -572,6 +574,7 @@ TEST_P(FirmwareLoopTickWith, AllocatesNothingAndTakesNoLockThroughAnInteraction)
   constexpr int kMaxChunks = 2000;  // 20 s of loop time
   bool asked = false, decided = false, played = false;
   int settleChunks = -1;  // after the primitive: 1.5 s back to home, then stop
+  int pendingChunks = 0;  // the partner's action begun, not yet decided (the warm-up runs)
   Telemetry t;
   std::uint64_t telemetrySeq = 0;
   for (int chunk = 0; chunk < kMaxChunks && settleChunks != 0; ++chunk) {
@@ -580,7 +583,12 @@ TEST_P(FirmwareLoopTickWith, AllocatesNothingAndTakesNoLockThroughAnInteraction)
     const sv::State state = loop.supervisor().state();
     if (!asked && state == sv::State::Idle)
       asked = stack.requestMode(sv::EventType::RequestInteraction);
-    if (!decided && state == sv::State::Interaction) {
+    if (!decided && state == sv::State::Interaction && pendingChunks++ == 0) {
+      Decision d;
+      d.kind = Decision::Kind::Pending;
+      stack.exchanges().decisions.publish(d);
+    }
+    if (!decided && pendingChunks > 30) {
       Decision d;  // the symbolic layer: answer with the right hand high five
       d.kind = Decision::Kind::Act;
       d.robotLabel = label;
@@ -647,6 +655,76 @@ INSTANTIATE_TEST_SUITE_P(MocapPaths, FirmwareLoopTickWith,
                            return p.param == MocapPath::Polled ? "MarkersPolledInTheTick"
                                                                : "MarkersFromTheReceiveThread";
                          });
+
+// While a decision is pending the tick does a primitive's work on the held posture to keep its
+// data in the caches (keepPrimitiveWarm) and drops the results. The robot must not notice: two
+// loops, one warming and one not, given the same pending decision and then the same answer,
+// command the drives identically, tick for tick, through the whole primitive.
+TEST(FirmwareLoopTick, WarmingUpWhileADecisionIsPendingDoesNotChangeWhatTheRobotDoes) {
+  const int label = interaction::motionLabel(Motion::RightHandHighFive);
+  std::array<std::unique_ptr<SimStack>, 2> stacks;
+  for (int k = 0; k < 2; ++k) {
+    stacks[static_cast<std::size_t>(k)] =
+        std::make_unique<SimStack>(Motion::RightHandHighFive, "", MocapPath::Polled, k == 0);
+  }
+  constexpr int kSettledChunks = 200;  // 2 s in Interaction: homing done, the posture held
+  constexpr int kPendingChunks = 30;   // then 0.3 s pending, then the answer
+  constexpr int kPlayedChunks = 400;   // and 4 s of it
+  struct Run {
+    bool asked = false;
+    int inInteraction = 0;
+    std::uint64_t seq = 0;
+    std::vector<std::array<double, kMaxDrivesTelemetry>> targets;
+  };
+  std::array<Run, 2> runs;
+  for (int chunk = 0; chunk < 2000; ++chunk) {
+    for (std::size_t k = 0; k < 2; ++k) {
+      SimStack& stack = *stacks[k];
+      Run& r = runs[k];
+      stack.others(chunk);
+      const sv::State state = stack.loop().supervisor().state();
+      if (!r.asked && state == sv::State::Idle)
+        r.asked = stack.requestMode(sv::EventType::RequestInteraction);
+      if (state == sv::State::Interaction) ++r.inInteraction;
+      Decision d;
+      d.decidedAtNs = d.partnerStartNs = stack.nowNs();
+      if (r.inInteraction == kSettledChunks) {
+        d.kind = Decision::Kind::Pending;
+        stack.exchanges().decisions.publish(d);
+      } else if (r.inInteraction == kSettledChunks + kPendingChunks) {
+        d.kind = Decision::Kind::Act;
+        d.robotLabel = label;
+        d.decisionId = 1;
+        stack.exchanges().decisions.publish(d);
+        stack.partner().reach(stack.nowNs());
+      }
+      Telemetry t;
+      if (r.inInteraction >= kSettledChunks &&
+          stack.exchanges().telemetryMirror.readLatest(t, r.seq)) {
+        r.targets.push_back(t.target);
+      }
+      stack.run(chunk);
+    }
+    if (runs[0].inInteraction > kSettledChunks + kPendingChunks + kPlayedChunks) break;
+  }
+  ASSERT_EQ(runs[0].inInteraction, runs[1].inInteraction);
+  ASSERT_GT(runs[0].inInteraction, kSettledChunks + kPendingChunks + kPlayedChunks)
+      << "the loops never settled in Interaction";
+  EXPECT_GE(stacks[0]->loop().warmTicks(), 5U * (kPendingChunks - 1));
+  EXPECT_EQ(stacks[1]->loop().warmTicks(), 0U);
+  for (const auto& s : stacks) {
+    ASSERT_EQ(s->loop().performed().size(), 1U);
+    EXPECT_EQ(s->loop().performed().front().robotLabel, label);
+  }
+  ASSERT_EQ(runs[0].targets.size(), runs[1].targets.size());
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < runs[0].targets.size(); ++i) {
+    if (runs[0].targets[i] != runs[1].targets[i]) ++differing;
+  }
+  EXPECT_EQ(differing, 0U) << "of " << runs[0].targets.size() << " chunks";
+  EXPECT_GT(runs[0].targets.front()[0], -10.0);  // the telemetry carried the drives' targets
+  stacks[0]->expectRealTimeSafe();
+}
 
 // A partner chaining interactions without returning home (sec. 6.4's short-cuts): the decision
 // for the next interaction comes while the robot still performs its answer to the last. It is

@@ -80,6 +80,9 @@ FirmwareLoop::FirmwareLoop(const LoopParts& parts, const LoopOptions& options)
   startMarkers_.setZero(3, nm);
   holdMarkers_.setZero(3, nm);
   holdVisible_.assign(static_cast<std::size_t>(nm), 1);
+  warmTargets_.setZero(3, nm);
+  warmVisible_.assign(static_cast<std::size_t>(nm), 1);
+  warmQ_ = qHome_;
   visible_.assign(static_cast<std::size_t>(nm), 0);
   const char* hands[6] = {"r_wrist_a", "r_wrist_b", "r_hand", "l_wrist_a", "l_wrist_b", "l_hand"};
   for (int i = 0; i < 6; ++i) {

@@ -297,12 +297,49 @@ void FirmwareLoop::interaction(std::int64_t now) noexcept {
     return;
   }
   lastForce_ = 0.0;
-  if (settling_) {
+  const bool settling = settling_;
+  if (settling) {
     homing_.sample(seconds(now - homingStartNs_), qTarget_);
     if (seconds(now - homingStartNs_) > homing_.duration()) settling_ = false;
+  }
+  // The partner's action has begun and the decision is a few frames away.
+  const bool warm = options_.warmPendingPrimitive && decision_.kind == Decision::Kind::Pending;
+  if (warm) keepPrimitiveWarm();
+  if (settling || warm) {
     contact_.reset(qTarget_, base0_);
     contact_.markerController().setDamping(damping_);
   }
+}
+
+void FirmwareLoop::keepPrimitiveWarm() noexcept {
+  // Beyond the paper, for the tick's timing: while a decision is pending, the tick does a
+  // primitive's work on the held posture and drops the results (the caller resets the contact
+  // controller; the balancer is reset when the primitive starts). Without it the first tick of
+  // a primitive found the controllers' data evicted by seconds of idle ticks, the simulated
+  // world and the host: 45-105 us against 17 for a primitive's other ticks, 7 ticks a minute
+  // and a quarter of those above the compute p99.9 of 60 s sessions. Done in every idle tick
+  // instead, it made all ticks as long as a primitive's and the p99.9 worse.
+  ++warmTicks_;
+  for (const PrimitiveReference& ref : parts_.references.primitives) {
+    ref.targetsAt(0.0, warmTargets_, warmVisible_);  // where each primitive's targets begin
+  }
+  forwardKinematics(parts_.robot, kin_, contact_.equilibrium().base, qTarget_);  // startPrimitive
+  computeMarkerPositions(parts_.robot, kin_);
+  warmTargets_ = kin_.markerPosition;  // the springs at rest: the posture holds
+  std::fill(warmVisible_.begin(), warmVisible_.end(), std::uint8_t{1});
+  ContactInputs& in = contactIn_;
+  for (auto& p : in.partner) p.valid = false;
+  in.expectedDistance = {1e9, 1e9};
+  standing_->update(qMeasured_);
+  in.haveRealBase = true;
+  in.realBase = standing_->pose();
+  contact_.step(warmTargets_, warmVisible_, in, options_.periodS);
+  if (!balancer_) return;
+  warmQ_ = contact_.commanded();
+  standing_->update(warmQ_);
+  balancer_->reset(warmQ_, standing_->pose());
+  balancer_->update(warmQ_, contact_.commandedRate(), balanceRequestOf(contact_.equilibrium()),
+                    options_.periodS);
 }
 
 }  // namespace mimetic::firmware::daemon

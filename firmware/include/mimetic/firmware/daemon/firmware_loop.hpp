@@ -93,6 +93,10 @@ struct LoopOptions {
   double revisionSeconds = 2.0;
   /// zeta the 50 ms thread designs the damping with (sent in each DampingRequest); 0: its own.
   double dampingRatio = 0.0;
+  /// While a decision is pending, do a primitive's work on the held posture and drop it, so
+  /// the primitive's first tick finds its data in the caches (keepPrimitiveWarm). Off only
+  /// for the test that proves the robot moves the same either way.
+  bool warmPendingPrimitive = true;
 };
 
 /// What the loop reads and writes, all owned by the daemon and outliving the loop.
@@ -187,6 +191,9 @@ class FirmwareLoop final : public rt::TickHandler {
   const std::vector<PerformedPrimitive>& performed() const noexcept { return performed_; }
   std::uint64_t staleDampingTicks() const noexcept { return staleDampingTicks_; }
   std::uint64_t dampingUpdates() const noexcept { return dampingUpdates_; }
+  /// Ticks that did a primitive's work on the held posture while a decision was pending, to
+  /// keep its data in the caches for the primitive's first tick (results dropped).
+  std::uint64_t warmTicks() const noexcept { return warmTicks_; }
   /// The contact force limit now (LoopOptions::forceLimitN, or the operator's gain) [N].
   double forceLimitN() const noexcept { return options_.forceLimitN; }
   /// The damping ratio the loop asks the 50 ms thread for (0: the thread's own).
@@ -223,6 +230,8 @@ class FirmwareLoop final : public rt::TickHandler {
   void applyGain(GainId gain, double value) noexcept;
   void flushRecorder() noexcept;
   void startPrimitive(const Decision& d, std::int64_t now) noexcept;
+  /// Between primitives: a primitive's tick on the held posture, its results dropped (warm*_).
+  void keepPrimitiveWarm() noexcept;
   void partnerHands(ContactInputs& in) noexcept;
   void planHoming(const Eigen::VectorXd& from, std::int64_t now) noexcept;
   void exchangeDamping(std::uint64_t tick) noexcept;
@@ -259,6 +268,11 @@ class FirmwareLoop final : public rt::TickHandler {
   std::vector<std::uint8_t> visible_;
   Eigen::Matrix3Xd holdMarkers_;  // SafeStop's targets: the robot's markers where it stopped
   std::vector<std::uint8_t> holdVisible_;
+  // keepPrimitiveWarm's scratch: the held posture's markers (all visible) and configuration.
+  Eigen::Matrix3Xd warmTargets_;
+  std::vector<std::uint8_t> warmVisible_;
+  Eigen::VectorXd warmQ_;
+  std::uint64_t warmTicks_ = 0;
   bool tared_ = false;  // the wrist sensors were tared at home (a mode with contact began)
   std::unique_ptr<Balancer> balancer_;  // none for a robot without two 6-joint legs
   bool balancing_ = false;              // the balancer was reset on the posture it holds
