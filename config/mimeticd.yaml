@@ -27,6 +27,7 @@ mocap:                                  # the marker stream over UDP
 
 loop:                                   # the real-time loop and process setup (STYLE.md practice 5)
   period_ms: 2                          # ms, 0.5..10: control period
+  phase_ms: 0.5                         # ms, 0..10 and < period_ms: wake-ups this far past multiples of the period, away from the kernel's tick
   rt_priority: 80                       # 0..99: SCHED_FIFO priority of the loop thread; 0 = no SCHED_FIFO
   rt_cpu: 1                             # -1..1023: CPU the loop thread is pinned to; -1 = not pinned
   reserve_rt_cpu: true                  # true|false: with rt_cpu >= 0, the daemon's other threads stay off that CPU

@@ -24,6 +24,7 @@ mocap:
 
 loop:
   period_ms: 2                                     # ms
+  phase_ms: 0.5                                    # ms past multiples of the period: half a millisecond from the kernel's tick
   rt_priority: 80                                  # SCHED_FIFO; at most 90 (LimitRTPRIO in mimeticd.service)
   rt_cpu: 1                                        # the RT core (CPUAffinity=0 1 in mimeticd.service)
   reserve_rt_cpu: true                             # the daemon's other threads run on CPU 0

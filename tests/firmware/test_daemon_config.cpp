@@ -194,7 +194,7 @@ TEST_F(DaemonConfigTest, ReadsEveryKindOfValue) {
            "  allowed_sources: [192.168.10.5, 10.0.0.1]\n"
            "  lab_to_robot: {translation: [1, -2, 0.5], yaw_deg: -90}\n"
            "loop: {rt_priority: 0, rt_cpu: 3, lock_memory: false,\n"
-           "       setup_failure: fatal, period_ms: 1}\n"
+           "       setup_failure: fatal, period_ms: 1, phase_ms: 0.25}\n"
            "homing: {speed_fraction: 1}\n"
            "gains: [{name: damping_ratio, unit: \"1\", min: 0.5, max: 1, default: 0.9}]\n");
   EXPECT_EQ(c.shell.device, "/dev/ttyUSB0");
@@ -210,6 +210,7 @@ TEST_F(DaemonConfigTest, ReadsEveryKindOfValue) {
   EXPECT_FALSE(c.loop.lockMemory);
   EXPECT_EQ(c.loop.setupFailure, mimetic::firmware::rt::SetupFailurePolicy::kFatal);
   EXPECT_EQ(c.loop.periodMs, 1.0);
+  EXPECT_EQ(c.loop.phaseMs, 0.25);
   EXPECT_EQ(c.homing.speedFraction, 1.0);
   ASSERT_EQ(c.gains.size(), 1U);
   EXPECT_EQ(c.gains[0].name, "damping_ratio");
@@ -337,10 +338,10 @@ TEST_F(DaemonConfigTest, UnknownTopLevelKeyListsTheAllowed) {
 
 TEST_F(DaemonConfigTest, UnknownNestedKeyListsTheAllowed) {
   const std::string m = errorOf(std::string(kRequired) + "loop:\n  perod_ms: 2\n");
-  expectHas(
-      m,
-      "loop.perod_ms: unknown key; allowed here: period_ms, rt_priority, rt_cpu, reserve_rt_cpu, "
-      "keep_cpu_awake, lock_memory, overrun_fault_after, setup_failure");
+  expectHas(m,
+            "loop.perod_ms: unknown key; allowed here: period_ms, phase_ms, rt_priority, rt_cpu, "
+            "reserve_rt_cpu, "
+            "keep_cpu_awake, lock_memory, overrun_fault_after, setup_failure");
 }
 
 TEST_F(DaemonConfigTest, UnknownKeyWithoutValue) {
@@ -451,6 +452,13 @@ TEST_F(DaemonConfigTest, DampingStaleNotAbovePeriodNamesBoth) {
   const std::string m =
       errorOf(std::string(kRequired) + "damping: {period_ms: 200, stale_ms: 200}\n");
   expectHas(m, "damping.stale_ms: expected damping.stale_ms > damping.period_ms");
+}
+
+TEST_F(DaemonConfigTest, LoopPhaseNotBelowThePeriodNamesBoth) {
+  const std::string m = errorOf(std::string(kRequired) + "loop: {period_ms: 1, phase_ms: 1}\n");
+  expectHas(m,
+            "loop.phase_ms: expected loop.phase_ms < loop.period_ms, got phase_ms 1 ms >= "
+            "period_ms 1 ms");
 }
 
 TEST_F(DaemonConfigTest, GainDefaultOutsideBounds) {

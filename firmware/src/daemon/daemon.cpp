@@ -161,7 +161,10 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
   // waits for the drives' answers, and their phases stay half a period apart. (Started after
   // the loop with a sleep between, a loaded machine once delayed the world past three ticks:
   // a StaleFeedback fault while configuring.)
-  const std::int64_t anchor = rt::MonotonicClock{}.nowNs() + 5 * rtSetup.periodNs;
+  // On the grid of loop.phase_ms past multiples of the period, about five periods ahead.
+  const auto phaseNs = static_cast<std::int64_t>(config.loop.phaseMs * 1e6);
+  const std::int64_t anchor = rt::firstDeadlineOnGrid(
+      phaseNs, rtSetup.periodNs, rt::MonotonicClock{}.nowNs() + 4 * rtSetup.periodNs);
   std::unique_ptr<WorldThread> world;
   if (sim) {
     world = std::make_unique<WorldThread>(*sim, worldSetupFor(rtSetup));

@@ -162,6 +162,9 @@ void declare(V& v, C& c) {
   });
   v.section("loop", [&] {
     v.number("period_ms", c.loop.periodMs, Range{0.5, 10}, "ms", "control period");
+    v.number("phase_ms", c.loop.phaseMs, Range{0, 10}, "ms",
+             "the loop wakes this far past multiples of its period (monotonic clock), away from "
+             "the kernel's scheduler tick; < period_ms");
     v.number("rt_priority", c.loop.rtPriority, Range{0, 99}, "",
              "SCHED_FIFO priority of the loop thread; 0 = no SCHED_FIFO");
     v.number("rt_cpu", c.loop.rtCpu, Range{-1, 1023}, "",
@@ -550,6 +553,11 @@ void checkPairs(const YamlNode& root, const DaemonConfig& c) {
              "expected monitors.mocap_lost_ms >= monitors.mocap_degraded_ms, got mocap_lost_ms " +
                  num(c.monitors.mocapLostMs) + " ms < mocap_degraded_ms " +
                  num(c.monitors.mocapDegradedMs) + " ms");
+  }
+  if (!(c.loop.phaseMs < c.loop.periodMs)) {
+    failPair(root, "loop", "period_ms", "phase_ms",
+             "expected loop.phase_ms < loop.period_ms, got phase_ms " + num(c.loop.phaseMs) +
+                 " ms >= period_ms " + num(c.loop.periodMs) + " ms");
   }
   if (!(c.damping.staleMs > c.damping.periodMs)) {
     failPair(root, "damping", "period_ms", "stale_ms",

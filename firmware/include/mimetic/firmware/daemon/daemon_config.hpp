@@ -50,7 +50,13 @@ struct MocapSection {
 /// The 2 ms loop and the process setup (STYLE.md practice 5), mapped onto rt::RtSetup.
 struct LoopSection {
   double periodMs = 2.0;  ///< [ms] 0.5..10: control period
-  int rtPriority = 80;    ///< SCHED_FIFO priority 0..99 of the loop thread; 0: no SCHED_FIFO
+  /// [ms] 0..10, < periodMs: the loop wakes this far past multiples of its period on the
+  /// monotonic clock. Linux puts its scheduler tick on multiples of the tick period (1, 4 or
+  /// 10 ms), so with a 1 or 2 ms period 0.5 keeps the tick's interrupt half a millisecond from
+  /// the loop's wake-up and compute (measured on the 2-core VM, 40 s sessions: wake-up p99
+  /// 41 us at phase 0 and 0.02 ms, 37-38 us at 0.55 ms; p99.9 87 against 59-61 us).
+  double phaseMs = 0.5;
+  int rtPriority = 80;  ///< SCHED_FIFO priority 0..99 of the loop thread; 0: no SCHED_FIFO
   /// CPU 0..1023 the loop thread is pinned to; -1: not pinned. CPU 1 by default: the loop
   /// owns the second core of the 2-core development machine and of the robot's controller.
   int rtCpu = 1;
