@@ -32,6 +32,7 @@ loop:                                   # the real-time loop and process setup (
   rt_cpu: 1                             # -1..1023: CPU the loop thread is pinned to; -1 = not pinned
   reserve_rt_cpu: true                  # true|false: with rt_cpu >= 0, the daemon's other threads stay off that CPU
   keep_cpu_awake: true                  # true|false: with rt_cpu >= 0, a SCHED_IDLE spinner keeps that CPU from idling between ticks
+  dodge_interference: true              # true|false: with keep_cpu_awake, the spinner moves the loop's phase away from interruptions it sees near the wake-up
   lock_memory: true                     # true|false: mlockall at start
   overrun_fault_after: 5                # cycles, 1..1000: consecutive overruns that are a fault
   setup_failure: warning                # fatal|warning: a failed setup step stops mimeticd or is reported

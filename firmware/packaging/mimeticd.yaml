@@ -29,6 +29,7 @@ loop:
   rt_cpu: 1                                        # the RT core (CPUAffinity=0 1 in mimeticd.service)
   reserve_rt_cpu: true                             # the daemon's other threads run on CPU 0
   keep_cpu_awake: true                             # CPU 1 never idles: the loop wakes on warm caches
+  dodge_interference: true                         # the loop's phase moves away from periodic interruptions
   lock_memory: true
   overrun_fault_after: 5                           # consecutive overruns that are a fault
   setup_failure: fatal                             # on the robot a loop without real-time guarantees must not drive motors

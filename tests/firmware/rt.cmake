@@ -8,6 +8,7 @@ mimetic_add_test(test_fw_rt unit
   test_rt_periodic_thread.cpp
   test_rt_setup.cpp
   test_rt_cpu_keeper.cpp
+  test_rt_interference_map.cpp
   test_rt_phase_profile.cpp
   test_rt_atomic_file.cpp
   test_rt_black_box.cpp

@@ -341,7 +341,7 @@ TEST_F(DaemonConfigTest, UnknownNestedKeyListsTheAllowed) {
   expectHas(m,
             "loop.perod_ms: unknown key; allowed here: period_ms, phase_ms, rt_priority, rt_cpu, "
             "reserve_rt_cpu, "
-            "keep_cpu_awake, lock_memory, overrun_fault_after, setup_failure");
+            "keep_cpu_awake, dodge_interference, lock_memory, overrun_fault_after, setup_failure");
 }
 
 TEST_F(DaemonConfigTest, UnknownKeyWithoutValue) {

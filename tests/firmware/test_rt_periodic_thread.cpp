@@ -189,3 +189,46 @@ TEST(PeriodicThread, AnAnchoredThreadTicksOnItsGridWhenStartedLate) {
     EXPECT_EQ((t.scheduledNs - anchor) % kPeriod, 0) << t.index;  // resyncs stay on it too
   }
 }
+
+namespace {
+// Asks its own loop for a phase shift in tick `at` (a thread asking mid-run, as the keeper does).
+class ShiftingRecorder final : public rt::TickHandler {
+ public:
+  rt::TickVerdict tick(const rt::TickTiming& timing) noexcept override {
+    seen.push_back(timing.scheduledNs);
+    if (timing.index == at && loop != nullptr) loop->shiftPhase(shiftNs);
+    return rt::TickVerdict::kContinue;
+  }
+  std::vector<std::int64_t> seen;
+  rt::PeriodicThread* loop = nullptr;
+  std::uint64_t at = 0;
+  std::int64_t shiftNs = 0;
+};
+}  // namespace
+
+TEST(PeriodicThread, APhaseShiftMovesTheDeadlinesInBoundedStepsThenTheGridHolds) {
+  for (const std::int64_t shift : {5'500, -3'000}) {
+    ShiftingRecorder handler;
+    handler.seen.reserve(16);
+    rt::PeriodicThread loop(handler, periodOf(kPeriod));
+    handler.loop = &loop;
+    handler.at = 2;
+    handler.shiftNs = shift;
+    rt::VirtualClock clock(0);
+    ASSERT_EQ(loop.runSynchronously(10, clock), 10U);
+    std::vector<std::int64_t> steps;
+    for (std::size_t i = 1; i < handler.seen.size(); ++i) {
+      steps.push_back(handler.seen[i] - handler.seen[i - 1] - kPeriod);
+    }
+    const std::int64_t s =
+        shift > 0 ? rt::PeriodicThread::kMaxPhaseStepNs : -rt::PeriodicThread::kMaxPhaseStepNs;
+    const std::vector<std::int64_t> expected =
+        shift > 0 ? std::vector<std::int64_t>{0, 0, s, s, 1'500, 0, 0, 0, 0}
+                  : std::vector<std::int64_t>{0, 0, s, -1'000, 0, 0, 0, 0, 0};
+    EXPECT_EQ(steps, expected) << "shift " << shift;
+    EXPECT_EQ(loop.pendingPhaseShiftNs(), 0);
+    // The grid moved by the whole shift; phaseNs() is the next deadline's phase.
+    EXPECT_EQ(handler.seen.back(), 10 * kPeriod + shift);
+    EXPECT_EQ(loop.phaseNs(), ((11 * kPeriod + shift) % kPeriod + kPeriod) % kPeriod);
+  }
+}

@@ -177,8 +177,10 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
   // whatever loop.setup_failure says.
   rt::CpuKeeper keeper;
   if (rtSetup.keepCpuAwake) {
+    rt::KeeperOptions ko;
+    ko.dodgeInterference = config.loop.dodgeInterference;
     const rt::StepReport kept =
-        keeper.start(rtSetup.cpu, &thread, world ? &world->periodic() : nullptr);
+        keeper.start(rtSetup.cpu, &thread, world ? &world->periodic() : nullptr, ko);
     if (kept.outcome == rt::StepOutcome::kFailed) say("warning: %s", kept.message.c_str());
   }
   std::unique_ptr<SimulatedPartner> partner;
@@ -245,6 +247,9 @@ int runDaemon(const DaemonConfig& config, const RunOptions& run, SessionReport* 
                        run.verbose,
                        run.outDir};
   record.stolen = &keeper.stolenWhileSleeping();  // watched for 0 s (not reported) if it never ran
+  if (config.loop.dodgeInterference && keeper.stolenWhileSleeping().seconds > 0.0) {
+    record.phaseMoves = &keeper.phaseMoves();
+  }
   if (world) record.world = &world->stats();
   const SessionReport r = reportSession(record);
   if (report != nullptr) *report = r;

@@ -173,6 +173,9 @@ void declare(V& v, C& c) {
               "with rt_cpu >= 0: the daemon's other threads stay off that CPU");
     v.boolean("keep_cpu_awake", c.loop.keepCpuAwake,
               "with rt_cpu >= 0: a SCHED_IDLE spinner keeps that CPU from idling between ticks");
+    v.boolean("dodge_interference", c.loop.dodgeInterference,
+              "with keep_cpu_awake: the spinner moves the loop's phase away from the "
+              "interruptions it sees near the loop's wake-up");
     v.boolean("lock_memory", c.loop.lockMemory, "mlockall(MCL_CURRENT | MCL_FUTURE) at start");
     v.number("overrun_fault_after", c.loop.overrunFaultAfter, Range{1, 1000}, "cycles",
              "consecutive overruns that are a fault");

@@ -383,6 +383,15 @@ SessionReport reportSession(const SessionRecord& s) {
         static_cast<double>(s.stolen->longestNs) * 1e-3);
     text << line;
   }
+  if (s.phaseMoves != nullptr) {
+    char line[192];
+    std::snprintf(line, sizeof line,
+                  "  the loop's phase moved away from interruptions near its wake-up: %llu times, "
+                  "%.0f us in all\n",
+                  static_cast<unsigned long long>(s.phaseMoves->count),
+                  static_cast<double>(s.phaseMoves->totalNs) * 1e-3);
+    text << line;
+  }
   std::printf("%s", text.str().c_str());
   if (!s.outDir.empty()) {
     fs::create_directories(s.outDir);

@@ -2,7 +2,9 @@
 
 #include <sched.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <climits>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -35,8 +37,8 @@ void TakenTimeCounter::start(std::uint64_t ticks, std::int64_t nowNs) noexcept {
   ticksBeforeLast_ = ticks;
 }
 
-void TakenTimeCounter::onSpin(std::uint64_t ticksBefore, std::int64_t nowNs,
-                              std::uint64_t ticksAfter) noexcept {
+std::int64_t TakenTimeCounter::onSpin(std::uint64_t ticksBefore, std::int64_t nowNs,
+                                      std::uint64_t ticksAfter) noexcept {
   // The loop (and the neighbour) preempt the spinner for every tick and store their tick
   // count before they sleep again. A tick inside the gap (last, now] stored its count after
   // the read before `last` and before the read after `now`: equal counts, no tick in it.
@@ -45,13 +47,15 @@ void TakenTimeCounter::onSpin(std::uint64_t ticksBefore, std::int64_t nowNs,
   // gaps over 20 us a second in 60 s sessions; read this way, 53-350, as the host's share
   // varies by the hour.)
   const std::int64_t gap = nowNs - lastNs_;
-  if (gap > kGap20Ns && ticksAfter == ticksBeforeLast_) {
+  const bool taken = ticksAfter == ticksBeforeLast_;
+  if (gap > kGap20Ns && taken) {
     ++counted_.over20us;
     if (gap > kGap50Ns) ++counted_.over50us;
     if (gap > counted_.longestNs) counted_.longestNs = gap;
   }
   ticksBeforeLast_ = ticksBefore;
   lastNs_ = nowNs;
+  return taken ? gap : 0;
 }
 
 StolenTime TakenTimeCounter::result() const noexcept {
@@ -64,7 +68,8 @@ CpuKeeper::~CpuKeeper() {
   stop();
 }
 
-StepReport CpuKeeper::start(int cpu, const PeriodicThread* loop, const PeriodicThread* neighbour) {
+StepReport CpuKeeper::start(int cpu, PeriodicThread* loop, PeriodicThread* neighbour,
+                            const KeeperOptions& options) {
   if (running_) throw std::logic_error("CpuKeeper::start: already running");
   const std::string what = "CPU " + std::to_string(cpu) + " kept awake (SCHED_IDLE spinner)";
   if (cpu < 0) {
@@ -86,7 +91,9 @@ StepReport CpuKeeper::start(int cpu, const PeriodicThread* loop, const PeriodicT
   spins_.store(0, std::memory_order_relaxed);
   loop_ = loop;
   neighbour_ = neighbour;
+  options_ = options;
   stolen_ = {};
+  moves_ = {};
   if (rc == 0) rc = pthread_create(&thread_, &attr, &CpuKeeper::spin, this);
   pthread_attr_destroy(&attr);
   if (rc == EINVAL) return refuse(rc, " (no such CPU among those this process may use)");
@@ -113,8 +120,11 @@ void CpuKeeper::stop() noexcept {
 
 void* CpuKeeper::spin(void* self) noexcept {
   auto& keeper = *static_cast<CpuKeeper*>(self);
-  const PeriodicThread* loop = keeper.loop_;
-  const PeriodicThread* neighbour = keeper.neighbour_;
+  PeriodicThread* loop = keeper.loop_;
+  PeriodicThread* neighbour = keeper.neighbour_;
+  const KeeperOptions& options = keeper.options_;
+  const bool dodge = options.dodgeInterference && loop != nullptr;
+  InterferenceMap map(loop != nullptr ? loop->setup().periodNs : 1, options.interference);
   // The ticks of both: one that ran in a gap changes the sum.
   const auto ticksOf = [loop, neighbour]() noexcept {
     return (loop != nullptr ? loop->ticksCompleted() : 0) +
@@ -124,15 +134,57 @@ void* CpuKeeper::spin(void* self) noexcept {
   MonotonicClock clock;  // the vDSO: no system call
   TakenTimeCounter counter;
   counter.start(ticksOf(), clock.nowNs());
+  // A gap that a tick ended inside began at the tick's deadline, unless something took the CPU
+  // first: then the deadline (the next one of the watched threads on their grids, at their
+  // phases) came more than an interruption's length into the gap; the wake-up latency only
+  // makes a gap begin later. Without this the keeper missed what matters most to the loop,
+  // the interruptions just before its wake-up.
+  const auto toNextDeadline = [&](std::int64_t startNs) noexcept {
+    std::int64_t lead = INT64_MAX;
+    for (const PeriodicThread* t : {static_cast<const PeriodicThread*>(loop),
+                                    static_cast<const PeriodicThread*>(neighbour)}) {
+      if (t == nullptr) continue;
+      const std::int64_t p = t->setup().periodNs;
+      lead = std::min(lead, (((t->phaseNs() - startNs) % p) + p) % p);
+    }
+    return lead;
+  };
+  std::int64_t last = clock.nowNs();
   const auto observe = [&]() noexcept {
     const std::uint64_t ticksBefore = ticksOf();
     const std::int64_t now = clock.nowNs();
-    counter.onSpin(ticksBefore, now, ticksOf());
+    const std::int64_t gap = counter.onSpin(ticksBefore, now, ticksOf());
+    const std::int64_t start = last;
+    last = now;
+    if (!dodge || now - start <= options.interruptionNs) return now;
+    // No tick inside: all of it was taken; a tick inside: the CPU was taken before it if its
+    // deadline came well into the gap.
+    const std::int64_t lead = gap > 0 ? 0 : toNextDeadline(start);
+    if (gap > 0 || (lead > options.interruptionNs && lead < now - start)) map.record(start);
+    return now;
   };
+  // Moves the loop away from the interruptions near its wake-up, once the last move is done.
+  const auto look = [&]() noexcept {
+    const bool moving = loop->pendingPhaseShiftNs() != 0 ||
+                        (neighbour != nullptr && neighbour->pendingPhaseShiftNs() != 0);
+    const std::int64_t shift = moving ? 0 : map.shiftAwayNs(loop->phaseNs());
+    if (shift != 0) {
+      loop->shiftPhase(shift);
+      if (neighbour != nullptr) neighbour->shiftPhase(shift);
+      ++keeper.moves_.count;
+      keeper.moves_.totalNs += shift < 0 ? -shift : shift;
+    }
+    map.halve();
+  };
+  std::int64_t nextLook = clock.nowNs() + options.lookEveryNs;
   while (!keeper.stop_.load(std::memory_order_relaxed)) {
     cpuRelax();
     keeper.spins_.store(++n, std::memory_order_relaxed);  // a plain store: no locked add
-    observe();
+    const std::int64_t now = observe();
+    if (dodge && now >= nextLook) {
+      look();
+      nextLook = now + options.lookEveryNs;
+    }
   }
   // The gap in which the stop came: a spinner starved until after stop() (a loaded machine
   // runs anything before a SCHED_IDLE thread) would otherwise leave it uncounted.

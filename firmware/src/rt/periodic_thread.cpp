@@ -1,5 +1,6 @@
 #include "mimetic/firmware/rt/periodic_thread.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <limits>
 #include <stdexcept>
@@ -83,6 +84,8 @@ void PeriodicThread::resetRun() noexcept {
   stats_->ticks = 0;
   stopRequested_.store(false, std::memory_order_relaxed);
   ticksCompleted_.store(0, std::memory_order_relaxed);
+  phaseShift_.store(0, std::memory_order_relaxed);
+  phase_.store(0, std::memory_order_relaxed);
 }
 
 std::int64_t firstDeadlineOnGrid(std::int64_t anchorNs, std::int64_t periodNs,
@@ -200,6 +203,13 @@ std::uint64_t PeriodicThread::loop(TickClock& clock, std::uint64_t maxTicks) noe
     deadline += period;
     missed = end > deadline ? static_cast<std::uint64_t>((end - deadline) / period) + 1 : 0;
     deadline += static_cast<std::int64_t>(missed) * period;
+    // A requested phase shift (shiftPhase), one bounded step a period.
+    if (const std::int64_t pending = phaseShift_.load(std::memory_order_relaxed); pending != 0) {
+      const std::int64_t step = std::clamp(pending, -kMaxPhaseStepNs, kMaxPhaseStepNs);
+      phaseShift_.fetch_sub(step, std::memory_order_relaxed);
+      deadline += step;
+    }
+    phase_.store(deadline % period, std::memory_order_relaxed);
     stats.overruns.onTick(missed > 0, missed);
     stats.ticks = ++ticks;
     ticksCompleted_.store(ticks, std::memory_order_relaxed);

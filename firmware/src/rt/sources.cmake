@@ -6,6 +6,7 @@ target_sources(mimetic_firmware PRIVATE
   src/rt/black_box.cpp
   src/rt/cold_cache_clock.cpp
   src/rt/cpu_keeper.cpp
+  src/rt/interference_map.cpp
   src/rt/latency_histogram.cpp
   src/rt/periodic_thread.cpp
   src/rt/rt_setup.cpp

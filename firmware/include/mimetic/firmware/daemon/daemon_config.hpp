@@ -64,6 +64,9 @@ struct LoopSection {
   bool reserveRtCpu = true;
   /// With rt_cpu >= 0: a SCHED_IDLE spinner keeps that CPU from idling (rt::CpuKeeper).
   bool keepCpuAwake = true;
+  /// With keep_cpu_awake: the spinner maps the interruptions it sees over the loop's period and
+  /// moves the loop's phase away from any that come near its wake-up (rt::InterferenceMap).
+  bool dodgeInterference = true;
   bool lockMemory = true;               ///< mlockall(MCL_CURRENT | MCL_FUTURE) at start
   std::uint32_t overrunFaultAfter = 5;  ///< [cycles] 1..1000 consecutive overruns that fault
   /// Whether a failed setup step stops the daemon (fatal: the robot) or only warns.

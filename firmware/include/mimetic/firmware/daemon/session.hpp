@@ -81,6 +81,8 @@ struct SessionRecord {
   /// What the platform took from the loop's CPU while the loop slept (the CPU keeper's view);
   /// not reported when null or when no keeper ran (watched for 0 s).
   const rt::StolenTime* stolen = nullptr;
+  /// The loop's phase moves away from interruptions (loop.dodge_interference); null: none made.
+  const rt::PhaseMoves* phaseMoves = nullptr;
   /// The simulated world's thread (real-time --sim, world_thread.hpp); null when the world
   /// stepped inside the tick.
   const rt::LoopStats* world = nullptr;

@@ -38,6 +38,7 @@ class WorldThread final : public rt::TickHandler {
   const rt::LoopStats& stats() const noexcept { return thread_->stats(); }
   /// Its periodic thread (for the CPU keeper, which shares the CPU with it).
   const rt::PeriodicThread& periodic() const noexcept { return *thread_; }
+  rt::PeriodicThread& periodic() noexcept { return *thread_; }
 
   rt::TickVerdict tick(const rt::TickTiming& timing) noexcept override;
 

@@ -22,6 +22,7 @@
 #include <atomic>
 #include <cstdint>
 
+#include "mimetic/firmware/rt/interference_map.hpp"
 #include "mimetic/firmware/rt/rt_setup.hpp"
 
 namespace mimetic::firmware::rt {
@@ -42,8 +43,10 @@ class TakenTimeCounter {
   /// Watching starts at `nowNs` with the watched threads at `ticks` ticks.
   void start(std::uint64_t ticks, std::int64_t nowNs) noexcept;
   /// One spin: the watched threads' tick count read before the clock, the clock, the count
-  /// read after it. The gap since the last spin counts as taken when no tick ended inside it.
-  void onSpin(std::uint64_t ticksBefore, std::int64_t nowNs, std::uint64_t ticksAfter) noexcept;
+  /// read after it. The gap since the last spin counts as taken when no tick ended inside it;
+  /// returns that gap [ns], 0 when a tick ended inside it.
+  std::int64_t onSpin(std::uint64_t ticksBefore, std::int64_t nowNs,
+                      std::uint64_t ticksAfter) noexcept;
   /// What was counted, with `seconds` from start() to the last spin.
   StolenTime result() const noexcept;
 
@@ -51,6 +54,23 @@ class TakenTimeCounter {
   StolenTime counted_;
   std::int64_t startNs_ = 0, lastNs_ = 0;
   std::uint64_t ticksBeforeLast_ = 0;
+};
+
+/// What the keeper does besides spinning.
+struct KeeperOptions {
+  /// Map the interruptions over the loop's period (InterferenceMap) and move the loop's phase
+  /// (and the neighbour's with it) away from any that come near its wake-up:
+  /// loop.dodge_interference.
+  bool dodgeInterference = false;
+  InterferenceParams interference;
+  std::int64_t lookEveryNs = 1'000'000'000;  ///< how often the map is read, then halved
+  std::int64_t interruptionNs = 5'000;       ///< a gap this long is an interruption
+};
+
+/// The phase moves the keeper asked for (KeeperOptions::dodgeInterference).
+struct PhaseMoves {
+  std::uint64_t count = 0;
+  std::int64_t totalNs = 0;  ///< the sum of their sizes
 };
 
 class CpuKeeper {
@@ -65,8 +85,10 @@ class CpuKeeper {
   /// gap with no tick of either counts as stolen (none watched: every gap). Skipped for
   /// cpu < 0; fails (with the reason, no thread) when the CPU cannot be used or the thread
   /// cannot be created. Throws std::logic_error if already running. Not real-time safe.
-  StepReport start(int cpu, const PeriodicThread* loop = nullptr,
-                   const PeriodicThread* neighbour = nullptr);
+  /// With options.dodgeInterference and a loop, the keeper also moves the phase of the loop
+  /// and the neighbour (PeriodicThread::shiftPhase) away from the interruptions it maps.
+  StepReport start(int cpu, PeriodicThread* loop = nullptr, PeriodicThread* neighbour = nullptr,
+                   const KeeperOptions& options = {});
   /// Ends the spinner and joins it (no-op when none).
   void stop() noexcept;
   bool running() const noexcept { return running_; }
@@ -76,14 +98,18 @@ class CpuKeeper {
   std::uint64_t spins() const noexcept { return spins_.load(std::memory_order_relaxed); }
   /// What the platform took from the CPU while the loop slept. Read after stop().
   const StolenTime& stolenWhileSleeping() const noexcept { return stolen_; }
+  /// The phase moves asked of the loop. Read after stop().
+  const PhaseMoves& phaseMoves() const noexcept { return moves_; }
 
  private:
   static void* spin(void* self) noexcept;
 
   pthread_t thread_{};
-  const PeriodicThread* loop_ = nullptr;
-  const PeriodicThread* neighbour_ = nullptr;
+  PeriodicThread* loop_ = nullptr;
+  PeriodicThread* neighbour_ = nullptr;
+  KeeperOptions options_;
   StolenTime stolen_;  // written by the spinner, read after the join
+  PhaseMoves moves_;   // likewise
   bool running_ = false;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> spins_{0};

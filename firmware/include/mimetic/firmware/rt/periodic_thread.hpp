@@ -85,6 +85,22 @@ class PeriodicThread {
   /// std::logic_error thrown if the loop thread is running.
   std::uint64_t runSynchronously(std::uint64_t ticks, TickClock& clock);
 
+  /// The largest step a phase shift takes in one period [ns]: 2 us in 2 ms, a 0.1 % longer or
+  /// shorter period, which the drives' SYNC follows as it follows jitter.
+  static constexpr std::int64_t kMaxPhaseStepNs = 2'000;
+  /// Moves the deadlines by `ns` (either sign), kMaxPhaseStepNs a period from the next deadline
+  /// on; requests add up. Any thread; real-time safe.
+  void shiftPhase(std::int64_t ns) noexcept {
+    phaseShift_.fetch_add(ns, std::memory_order_relaxed);
+  }
+  /// The part of the requested shifts not applied yet [ns]. Any thread; real-time safe.
+  std::int64_t pendingPhaseShiftNs() const noexcept {
+    return phaseShift_.load(std::memory_order_relaxed);
+  }
+  /// The next deadline modulo the period [ns], the grid's phase (0 before the first tick).
+  /// Any thread; real-time safe.
+  std::int64_t phaseNs() const noexcept { return phase_.load(std::memory_order_relaxed); }
+
   /// Ticks completed in the current or last run; any thread, any time. Real-time safe.
   std::uint64_t ticksCompleted() const noexcept {
     return ticksCompleted_.load(std::memory_order_relaxed);
@@ -105,6 +121,8 @@ class PeriodicThread {
   std::unique_ptr<LoopStats> stats_;
   std::atomic<bool> stopRequested_{false};
   std::atomic<std::uint64_t> ticksCompleted_{0};
+  std::atomic<std::int64_t> phaseShift_{0};
+  std::atomic<std::int64_t> phase_{0};
   pthread_t thread_{};
   bool joinable_ = false;
   SetupReport threadReport_;  // written by the thread before it signals readiness
