@@ -316,9 +316,10 @@ void FirmwareLoop::keepPrimitiveWarm() noexcept {
   // primitive's work on the held posture and drops the results (the caller resets the contact
   // controller; the balancer is reset when the primitive starts). Without it the first tick of
   // a primitive found the controllers' data evicted by seconds of idle ticks, the simulated
-  // world and the host: 45-105 us against 17 for a primitive's other ticks, 7 ticks a minute
-  // and a quarter of those above the compute p99.9 of 60 s sessions. Done in every idle tick
-  // instead, it made all ticks as long as a primitive's and the p99.9 worse.
+  // world and the host: 45-105 us against 17 for a primitive's other ticks; seven such ticks a
+  // minute made a quarter of those above the compute p99.9 of 60 s sessions (now 22-37 us).
+  // Done in every idle tick instead, it made all ticks as long as a primitive's and the p99.9
+  // worse.
   ++warmTicks_;
   for (const PrimitiveReference& ref : parts_.references.primitives) {
     ref.targetsAt(0.0, warmTargets_, warmVisible_);  // where each primitive's targets begin
