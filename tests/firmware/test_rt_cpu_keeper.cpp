@@ -219,9 +219,9 @@ TEST(ReserveCpuForLoop, ACpuTheProcessCannotUseIsRefusedAndNoCpuIsSkipped) {
 // thread that takes the CPU for 30 us every millisecond, 50 us before the loop's wake-ups,
 // is seen in the keeper's gaps, and the loop's phase ends up well clear of it.
 namespace {
-class Idle final : public rt::TickHandler {
+class StopAfter final : public rt::TickHandler {
  public:
-  explicit Idle(std::uint64_t ticks) : ticks_(ticks) {}
+  explicit StopAfter(std::uint64_t ticks) : ticks_(ticks) {}
   rt::TickVerdict tick(const rt::TickTiming& t) noexcept override {
     return t.index + 1 >= ticks_ ? rt::TickVerdict::kStop : rt::TickVerdict::kContinue;
   }
@@ -250,7 +250,7 @@ TEST(CpuKeeper, MovesTheLoopsPhaseAwayFromInterruptionsNearItsWakeUp) {
   setup.cpu = cpu;
   setup.lockMemory = false;
   setup.onFailure = rt::SetupFailurePolicy::kFatal;
-  Idle idle(600);  // 1.2 s
+  StopAfter idle(600);  // 1.2 s
   rt::PeriodicThread loop(idle, setup);
   Interrupter work;
   rt::RtSetup interrupterSetup = setup;

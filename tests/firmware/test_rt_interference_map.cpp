@@ -12,20 +12,20 @@ namespace rt = mimetic::firmware::rt;
 
 namespace {
 
-constexpr std::int64_t kPeriod = 2'000'000;
+constexpr std::int64_t kMapPeriod = 2'000'000;
 
 // `perSecond` interruptions at phase `phaseNs` of the period, over `seconds` evaluations (each
 // followed by a halving, as the keeper does).
 void interrupt(rt::InterferenceMap& map, std::int64_t phaseNs, int perSecond) {
   for (int i = 0; i < perSecond; ++i)
-    map.record(std::int64_t{1'000'000'000} * 7 + phaseNs + i * kPeriod);
+    map.record(std::int64_t{1'000'000'000} * 7 + phaseNs + i * kMapPeriod);
 }
 
 // No noisy bin within the default guard (100 us before, 150 us after) of a wake-up at `phase`.
 bool guardIsQuiet(const rt::InterferenceMap& map, std::int64_t phase, std::uint32_t noisy) {
   const std::int64_t bin = map.binNs();
   for (std::int64_t t = phase - 100'000; t <= phase + 150'000; t += bin / 5) {
-    const std::int64_t p = ((t % kPeriod) + kPeriod) % kPeriod;
+    const std::int64_t p = ((t % kMapPeriod) + kMapPeriod) % kMapPeriod;
     if (map.count(static_cast<int>(p / bin)) >= noisy) return false;
   }
   return true;
@@ -34,18 +34,18 @@ bool guardIsQuiet(const rt::InterferenceMap& map, std::int64_t phase, std::uint3
 }  // namespace
 
 TEST(InterferenceMap, AQuietPeriodOrNoiseFarFromTheWakeUpMovesNothing) {
-  rt::InterferenceMap map(kPeriod);
+  rt::InterferenceMap map(kMapPeriod);
   EXPECT_EQ(map.shiftAwayNs(500'000), 0);
   interrupt(map, 1'200'000, 500);  // 0.7 ms after the wake-up
   interrupt(map, 0, 250);          // the kernel's tick, 0.5 ms before it
   EXPECT_EQ(map.shiftAwayNs(500'000), 0);
   // Background: a few a bin everywhere is not noise.
-  for (std::int64_t p = 0; p < kPeriod; p += 25'000) interrupt(map, p, 20);
+  for (std::int64_t p = 0; p < kMapPeriod; p += 25'000) interrupt(map, p, 20);
   EXPECT_EQ(map.shiftAwayNs(500'000), 0);
 }
 
 TEST(InterferenceMap, NoiseNearTheWakeUpMovesItToTheMiddleOfTheLongestQuietStretch) {
-  rt::InterferenceMap map(kPeriod);
+  rt::InterferenceMap map(kMapPeriod);
   const rt::InterferenceParams params;
   // The host's interruptions at 0.45 and 1.45 ms (2 bins wide), the kernel's tick at 0.
   for (const std::int64_t at : {450'000, 470'000, 1'450'000, 1'470'000}) interrupt(map, at, 600);
@@ -54,12 +54,12 @@ TEST(InterferenceMap, NoiseNearTheWakeUpMovesItToTheMiddleOfTheLongestQuietStret
   ASSERT_FALSE(guardIsQuiet(map, wake, params.noisyCount));
   const std::int64_t shift = map.shiftAwayNs(wake);
   ASSERT_NE(shift, 0);
-  EXPECT_LE(std::abs(shift), kPeriod / 2);
+  EXPECT_LE(std::abs(shift), kMapPeriod / 2);
   const std::int64_t moved = wake + shift;
   EXPECT_TRUE(guardIsQuiet(map, moved, params.noisyCount)) << "moved to " << moved;
   // The longest quiet stretch is 0.5-1.45 ms (0.95 ms; 0.025-0.45 is 0.425 ms): the guard
   // centred in it.
-  const std::int64_t phase = ((moved % kPeriod) + kPeriod) % kPeriod;
+  const std::int64_t phase = ((moved % kMapPeriod) + kMapPeriod) % kMapPeriod;
   EXPECT_GT(phase, 500'000 + 100'000);
   EXPECT_LT(phase, 1'450'000 - 150'000);
   // There, nothing moves it again.
@@ -67,15 +67,15 @@ TEST(InterferenceMap, NoiseNearTheWakeUpMovesItToTheMiddleOfTheLongestQuietStret
 }
 
 TEST(InterferenceMap, TheGuardWrapsRoundThePeriod) {
-  rt::InterferenceMap map(kPeriod);
-  interrupt(map, kPeriod - 30'000, 600);             // 30 us before the end of the period ...
-  EXPECT_NE(map.shiftAwayNs(20'000), 0);             // ... is 50 us before a wake-up at 20 us
-  EXPECT_NE(map.shiftAwayNs(kPeriod - 150'000), 0);  // and 120 us after one at 1.85 ms
+  rt::InterferenceMap map(kMapPeriod);
+  interrupt(map, kMapPeriod - 30'000, 600);             // 30 us before the end of the period ...
+  EXPECT_NE(map.shiftAwayNs(20'000), 0);                // ... is 50 us before a wake-up at 20 us
+  EXPECT_NE(map.shiftAwayNs(kMapPeriod - 150'000), 0);  // and 120 us after one at 1.85 ms
   EXPECT_EQ(map.shiftAwayNs(1'000'000), 0);
 }
 
 TEST(InterferenceMap, HalvingForgetsInterruptionsThatStopped) {
-  rt::InterferenceMap map(kPeriod);
+  rt::InterferenceMap map(kMapPeriod);
   interrupt(map, 520'000, 600);
   EXPECT_NE(map.shiftAwayNs(500'000), 0);
   for (int i = 0; i < 4; ++i) map.halve();  // 600 -> 37: under the noisy count
@@ -83,7 +83,7 @@ TEST(InterferenceMap, HalvingForgetsInterruptionsThatStopped) {
 }
 
 TEST(InterferenceMap, NoiseEverywhereLeavesTheLoopWhereItIs) {
-  rt::InterferenceMap map(kPeriod);
-  for (std::int64_t p = 0; p < kPeriod; p += map.binNs()) interrupt(map, p, 200);
+  rt::InterferenceMap map(kMapPeriod);
+  for (std::int64_t p = 0; p < kMapPeriod; p += map.binNs()) interrupt(map, p, 200);
   EXPECT_EQ(map.shiftAwayNs(500'000), 0);
 }
