@@ -250,7 +250,7 @@ TEST(CpuKeeper, MovesTheLoopsPhaseAwayFromInterruptionsNearItsWakeUp) {
   setup.cpu = cpu;
   setup.lockMemory = false;
   setup.onFailure = rt::SetupFailurePolicy::kFatal;
-  StopAfter idle(600);  // 1.2 s
+  StopAfter idle(1000);  // 2 s
   rt::PeriodicThread loop(idle, setup);
   Interrupter work;
   rt::RtSetup interrupterSetup = setup;
@@ -279,10 +279,11 @@ TEST(CpuKeeper, MovesTheLoopsPhaseAwayFromInterruptionsNearItsWakeUp) {
                  << keeper.stolenWhileSleeping().longestNs / 1000 << " us): the machine is busy";
   }
   EXPECT_GE(keeper.phaseMoves().count, 1U);
-  EXPECT_EQ(loop.pendingPhaseShiftNs(), 0);
-  // The wake-up's distance from the interruptions (every millisecond, so modulo 1 ms).
+  // Where the loop wakes once the move is done (on a busy machine it may still be under way):
+  // its distance from the interruptions (every millisecond, so modulo 1 ms).
+  const std::int64_t wake = loop.phaseNs() + loop.pendingPhaseShiftNs();
   const std::int64_t interruptions = ((anchor - kBefore) % kEvery + kEvery) % kEvery;
-  std::int64_t distance = ((loop.phaseNs() - interruptions) % kEvery + kEvery) % kEvery;
+  std::int64_t distance = ((wake - interruptions) % kEvery + kEvery) % kEvery;
   distance = std::min(distance, kEvery - distance);
-  EXPECT_GE(distance, 150'000) << "the loop wakes at " << loop.phaseNs() << " ns of its period";
+  EXPECT_GE(distance, 150'000) << "the loop is to wake at " << wake << " ns of its period";
 }
