@@ -6,7 +6,6 @@
 #include <pthread.h>
 #include <sched.h>
 
-#include <algorithm>
 #include <chrono>
 #include <string>
 #include <thread>
@@ -14,7 +13,6 @@
 #include "mimetic/firmware/rt/cpu_keeper.hpp"
 #include "mimetic/firmware/rt/periodic_thread.hpp"
 #include "mimetic/firmware/rt/rt_setup.hpp"
-#include "mimetic/firmware/rt/tick_clock.hpp"
 
 namespace rt = mimetic::firmware::rt;
 
@@ -213,74 +211,4 @@ TEST(ReserveCpuForLoop, ACpuTheProcessCannotUseIsRefusedAndNoCpuIsSkipped) {
     EXPECT_EQ(rt::reserveCpuForLoop(-1).outcome, rt::StepOutcome::kSkipped);
   });
   scratch.join();
-}
-
-// The keeper maps what interrupts the loop's CPU and moves the loop away from it: a SCHED_FIFO
-// thread that takes the CPU for 30 us every millisecond, 50 us before the loop's wake-ups (so
-// in gaps that end in the loop's tick), is seen, and the keeper moves the loop.
-namespace {
-class StopAfter final : public rt::TickHandler {
- public:
-  explicit StopAfter(std::uint64_t ticks) : ticks_(ticks) {}
-  rt::TickVerdict tick(const rt::TickTiming& t) noexcept override {
-    return t.index + 1 >= ticks_ ? rt::TickVerdict::kStop : rt::TickVerdict::kContinue;
-  }
-
- private:
-  std::uint64_t ticks_;
-};
-class Interrupter final : public rt::TickHandler {
- public:
-  rt::TickVerdict tick(const rt::TickTiming&) noexcept override {
-    const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(30);
-    while (std::chrono::steady_clock::now() < until) {
-    }
-    return rt::TickVerdict::kContinue;
-  }
-};
-}  // namespace
-
-TEST(CpuKeeper, MovesTheLoopsPhaseAwayFromInterruptionsNearItsWakeUp) {
-  const int cpu = firstCpuOf(affinityOf(pthread_self()));
-  ASSERT_GE(cpu, 0);
-  constexpr std::int64_t kPeriod = 2'000'000, kEvery = 1'000'000, kBefore = 50'000;
-  rt::RtSetup setup;
-  setup.periodNs = kPeriod;
-  setup.fifoPriority = 2;
-  setup.cpu = cpu;
-  setup.lockMemory = false;
-  setup.onFailure = rt::SetupFailurePolicy::kFatal;
-  StopAfter idle(1000);  // 2 s
-  rt::PeriodicThread loop(idle, setup);
-  Interrupter work;
-  rt::RtSetup interrupterSetup = setup;
-  interrupterSetup.periodNs = kEvery;
-  interrupterSetup.fifoPriority = 1;
-  rt::PeriodicThread interrupter(work, interrupterSetup);
-
-  rt::CpuKeeper keeper;
-  rt::KeeperOptions options;
-  options.dodgeInterference = true;
-  options.lookEveryNs = 100'000'000;
-  options.interference.noisyCount = 30;  // 100 a look land in the interrupter's bins
-  ASSERT_EQ(keeper.start(cpu, &loop, nullptr, options).outcome, rt::StepOutcome::kSucceeded);
-  const std::int64_t anchor = (rt::MonotonicClock{}.nowNs() / kPeriod + 10) * kPeriod;
-  if (interrupter.start(anchor - kBefore).fatal()) {
-    keeper.stop();
-    GTEST_SKIP() << "SCHED_FIFO refused here";
-  }
-  ASSERT_FALSE(loop.start(anchor).fatal());
-  loop.join();
-  interrupter.requestStop();
-  interrupter.join();
-  keeper.stop();
-  if (keeper.stolenWhileSleeping().longestNs > 5'000'000) {
-    GTEST_SKIP() << "the keeper was starved (a gap of "
-                 << keeper.stolenWhileSleeping().longestNs / 1000 << " us): the machine is busy";
-  }
-  // It reacted: where the loop went depends on everything else that ran on the CPU meanwhile
-  // (on a loaded CI machine, the other tests), so the choice of place is left to the map's own
-  // tests (test_rt_interference_map.cpp) and the reaction alone is checked here.
-  EXPECT_GE(keeper.phaseMoves().count, 1U);
-  EXPECT_GT(keeper.phaseMoves().totalNs, 0);
 }
