@@ -37,8 +37,8 @@ void TakenTimeCounter::start(std::uint64_t ticks, std::int64_t nowNs) noexcept {
   ticksBeforeLast_ = ticks;
 }
 
-std::int64_t TakenTimeCounter::onSpin(std::uint64_t ticksBefore, std::int64_t nowNs,
-                                      std::uint64_t ticksAfter) noexcept {
+SpinGap TakenTimeCounter::onSpin(std::uint64_t ticksBefore, std::int64_t nowNs,
+                                 std::uint64_t ticksAfter) noexcept {
   // The loop (and the neighbour) preempt the spinner for every tick and store their tick
   // count before they sleep again. A tick inside the gap (last, now] stored its count after
   // the read before `last` and before the read after `now`: equal counts, no tick in it.
@@ -46,16 +46,15 @@ std::int64_t TakenTimeCounter::onSpin(std::uint64_t ticksBefore, std::int64_t no
   // between the two reads fell into the next gap as taken time: the keeper reported 750-1100
   // gaps over 20 us a second in 60 s sessions; read this way, 53-350, as the host's share
   // varies by the hour.)
-  const std::int64_t gap = nowNs - lastNs_;
-  const bool taken = ticksAfter == ticksBeforeLast_;
-  if (gap > kGap20Ns && taken) {
+  const SpinGap gap{lastNs_, nowNs - lastNs_, ticksAfter == ticksBeforeLast_};
+  if (gap.lengthNs > kGap20Ns && gap.taken) {
     ++counted_.over20us;
-    if (gap > kGap50Ns) ++counted_.over50us;
-    if (gap > counted_.longestNs) counted_.longestNs = gap;
+    if (gap.lengthNs > kGap50Ns) ++counted_.over50us;
+    if (gap.lengthNs > counted_.longestNs) counted_.longestNs = gap.lengthNs;
   }
   ticksBeforeLast_ = ticksBefore;
   lastNs_ = nowNs;
-  return taken ? gap : 0;
+  return gap;
 }
 
 StolenTime TakenTimeCounter::result() const noexcept {
@@ -149,18 +148,17 @@ void* CpuKeeper::spin(void* self) noexcept {
     }
     return lead;
   };
-  std::int64_t last = clock.nowNs();
   const auto observe = [&]() noexcept {
     const std::uint64_t ticksBefore = ticksOf();
     const std::int64_t now = clock.nowNs();
-    const std::int64_t gap = counter.onSpin(ticksBefore, now, ticksOf());
-    const std::int64_t start = last;
-    last = now;
-    if (!dodge || now - start <= options.interruptionNs) return now;
+    const SpinGap gap = counter.onSpin(ticksBefore, now, ticksOf());
+    if (!dodge || gap.lengthNs <= options.interruptionNs) return now;
     // No tick inside: all of it was taken; a tick inside: the CPU was taken before it if its
     // deadline came well into the gap.
-    const std::int64_t lead = gap > 0 ? 0 : toNextDeadline(start);
-    if (gap > 0 || (lead > options.interruptionNs && lead < now - start)) map.record(start);
+    const std::int64_t lead = gap.taken ? 0 : toNextDeadline(gap.startNs);
+    if (gap.taken || (lead > options.interruptionNs && lead < gap.lengthNs)) {
+      map.record(gap.startNs);
+    }
     return now;
   };
   // Moves the loop away from the interruptions near its wake-up, once the last move is done.

@@ -10,9 +10,12 @@ InterferenceMap::InterferenceMap(std::int64_t periodNs, InterferenceParams param
       binNs_(periodNs_ / kBins),
       params_(params) {}
 
+std::int64_t InterferenceMap::phaseOf(std::int64_t ns) const noexcept {
+  return ((ns % periodNs_) + periodNs_) % periodNs_;
+}
+
 int InterferenceMap::binOf(std::int64_t phaseNs) const noexcept {
-  const std::int64_t phase = ((phaseNs % periodNs_) + periodNs_) % periodNs_;
-  return static_cast<int>(std::min<std::int64_t>(phase / binNs_, kBins - 1));
+  return static_cast<int>(std::min<std::int64_t>(phaseOf(phaseNs) / binNs_, kBins - 1));
 }
 
 bool InterferenceMap::noisy(int bin) const noexcept {
@@ -59,7 +62,7 @@ std::int64_t InterferenceMap::shiftAwayNs(std::int64_t phaseNs) const noexcept {
   const int target = bestLength >= guard ? bestStart + before + (bestLength - guard) / 2
                                          : bestStart + bestLength / 2;
   const std::int64_t targetNs = (target % kBins) * binNs_ + binNs_ / 2;
-  std::int64_t shift = targetNs - (((phaseNs % periodNs_) + periodNs_) % periodNs_);
+  std::int64_t shift = targetNs - phaseOf(phaseNs);
   if (shift > periodNs_ / 2) shift -= periodNs_;
   if (shift <= -periodNs_ / 2) shift += periodNs_;
   return std::abs(shift) < binNs_ ? 0 : shift;

@@ -36,6 +36,13 @@ struct StolenTime {
   double seconds = 0.0;  ///< how long the keeper watched
 };
 
+/// The time between two spins of the keeper.
+struct SpinGap {
+  std::int64_t startNs = 0;   ///< the previous spin
+  std::int64_t lengthNs = 0;  ///< to this one
+  bool taken = false;         ///< no watched tick ended inside it
+};
+
 /// The keeper's bookkeeping, one spin at a time: a pure function of what each spin read, so
 /// that the ordering of the reads is testable without threads.
 class TakenTimeCounter {
@@ -44,9 +51,8 @@ class TakenTimeCounter {
   void start(std::uint64_t ticks, std::int64_t nowNs) noexcept;
   /// One spin: the watched threads' tick count read before the clock, the clock, the count
   /// read after it. The gap since the last spin counts as taken when no tick ended inside it;
-  /// returns that gap [ns], 0 when a tick ended inside it.
-  std::int64_t onSpin(std::uint64_t ticksBefore, std::int64_t nowNs,
-                      std::uint64_t ticksAfter) noexcept;
+  /// returns that gap.
+  SpinGap onSpin(std::uint64_t ticksBefore, std::int64_t nowNs, std::uint64_t ticksAfter) noexcept;
   /// What was counted, with `seconds` from start() to the last spin.
   StolenTime result() const noexcept;
 

@@ -48,6 +48,7 @@ class InterferenceMap {
   std::int64_t binNs() const noexcept { return binNs_; }
 
  private:
+  std::int64_t phaseOf(std::int64_t ns) const noexcept;  // in [0, period)
   int binOf(std::int64_t phaseNs) const noexcept;
   bool noisy(int bin) const noexcept;
 
